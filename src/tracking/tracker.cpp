@@ -294,15 +294,22 @@ struct Tracker::Impl {
 
     // 6. Near-duplicates: two tracks on one person (e.g. at the boundary of
     //    two sensors) for longer than duplicate_time_s: keep the older.
+    //    Means are read once (not per pair: this loop is O(n^2) and was the
+    //    hot spot with 200 people), and the cheap |dx|, |dy| test goes first.
+    std::vector<Vector4d> means(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) means[i] = tracks[i].filter->mean();
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       Track& a = tracks[i];
       if (a.state == TrackState::kDeleted) continue;
       bool dup = false;
+      const Vector4d& xa = means[i];
       for (std::size_t j = 0; j < tracks.size() && !dup; ++j) {
         if (j == i) continue;
         const Track& b = tracks[j];
         if (b.state == TrackState::kDeleted || b.id > a.id) continue;  // b must be older
-        const Vector4d xa = a.filter->mean(), xb = b.filter->mean();
+        const Vector4d& xb = means[j];
+        if (std::abs(xa(0) - xb(0)) >= L.duplicate_distance_m || std::abs(xa(1) - xb(1)) >= L.duplicate_distance_m)
+          continue;  // implies the distance test below fails
         if ((xa.head<2>() - xb.head<2>()).norm() < L.duplicate_distance_m &&
             (xa.tail<2>() - xb.tail<2>()).norm() < L.duplicate_speed_diff_mps &&
             (b.established() || !a.established()))

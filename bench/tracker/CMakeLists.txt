@@ -1,0 +1,5 @@
+# Tracker throughput, latency and memory on one core: build/bench/bench_tracker.
+add_executable(bench_tracker bench_tracker.cpp)
+target_link_libraries(bench_tracker PRIVATE laflector::tracker_app laflector::sim CLI11::CLI11)
+target_compile_options(bench_tracker PRIVATE ${LAFLECTOR_WARNINGS})
+set_target_properties(bench_tracker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,0 +1,347 @@
+// Tracker benchmark: scans/s, per-update latency (median, p99) and memory of
+// the whole laflector-tracker pipeline (detection with online background,
+// site frame, tracker with scan-based occlusion reasoning, TRACKS encoding)
+// on ONE core, for 1/4/16 sensors x 1/10/50/200 people in a simulated
+// 40 x 30 m hall (deterministic seeds), Kalman and particle filter.
+//
+//   build/bench/bench_tracker                  # the README table (~2-3 min)
+//   build/bench/bench_tracker --sensors 16 --people 200 --model particle
+//
+// Latency is the wall time of TrackerPipeline::addScan() with a zero reorder
+// window, i.e. from a scan arriving to its tracks encoded as tracks_t: pure
+// compute, without the live reorder window's deliberate wait (0.1 s).
+#include <malloc.h>
+#include <sched.h>
+#include <time.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/rng.h"
+#include "sim/simulate.h"
+#include "tracker_app/offline.h"
+#include "tracker_app/track_output.h"
+
+namespace {
+
+using namespace laflector;
+using Eigen::Vector2d;
+
+constexpr double kWidthM = 40.0, kDepthM = 30.0;
+
+// Sensor i of the hall: the four corners first (270 deg, facing the centre),
+// then three along each wall (180 deg, facing in), so the first 1, 4 or 16
+// are a sensible installation of that size.
+sim::SensorSpec hallSensor(int i, int of) {
+  struct Place {
+    double x, y, yaw_deg, fov_deg;
+  };
+  static const Place kPlaces[16] = {
+      {0.2, 0.2, 37, 270},   {39.8, 29.8, -143, 270}, {39.8, 0.2, 143, 270},  {0.2, 29.8, -37, 270},
+      {10, 0.15, 90, 180},   {20, 0.15, 90, 180},     {30, 0.15, 90, 180},    {10, 29.85, -90, 180},
+      {20, 29.85, -90, 180}, {30, 29.85, -90, 180},   {0.15, 7.5, 0, 180},    {0.15, 15, 0, 180},
+      {0.15, 22.5, 0, 180},  {39.85, 7.5, 180, 180},  {39.85, 15, 180, 180},  {39.85, 22.5, 180, 180}};
+  const Place& p = kPlaces[i];
+  sim::SensorSpec s;
+  s.name = "hall_" + std::to_string(i);
+  s.topic = "/" + s.name + "/scan";
+  s.pose = geometry::Pose2(p.x, p.y, geometry::degToRad(p.yaw_deg));
+  s.fov_deg = p.fov_deg;
+  s.resolution_deg = 0.5;
+  s.rate_hz = 15.0;
+  s.phase_s = (1.0 / 15.0) * i / of;  // spread over one period, as unsynchronised sensors are
+  s.range_max_m = 50.0;  // every wall in range (no flicker at the range limit)
+  s.mount_height_m = 0.25;
+  return s;
+}
+
+// People walk between random free points of the hall at 0.7-1.4 m/s and
+// stand 1-5 s at a third of the way-points.
+sim::Scenario makeHall(int sensors, int people, double duration_s, uint64_t seed) {
+  sim::Scenario sc;
+  sc.name = "bench_hall";
+  sc.seed = seed;
+  sc.rng_seed = sim::mixSeed(sim::mixSeed(seed, static_cast<uint64_t>(sensors)), static_cast<uint64_t>(people));
+  sc.duration_s = duration_s;
+  sc.gt_rate_hz = 15.0;
+  sc.description = "benchmark hall";
+  sc.world.name = "bench_hall";
+  sc.world.walls.push_back({{0, 0}, {kWidthM, 0}, {kWidthM, kDepthM}, {0, kDepthM}, {0, 0}});
+  for (int k = 0; k < 6; ++k) {
+    sim::Obstacle pillar;
+    pillar.name = "pillar_" + std::to_string(k);
+    pillar.kind = sim::Obstacle::Kind::kCircle;
+    pillar.center = {10.0 + 10.0 * (k % 3), k < 3 ? 10.0 : 20.0};
+    pillar.radius_m = 0.25;
+    pillar.height_m = 3.0;
+    sc.world.obstacles.push_back(pillar);
+  }
+  for (int i = 0; i < sensors; ++i) sc.sensors.push_back(hallSensor(i, sensors));
+  sim::Rng r(sim::mixSeed(sc.rng_seed, 0x7261));
+  auto freePoint = [&]() {
+    Vector2d p;
+    do p = {r.uniform(1.0, kWidthM - 1.0), r.uniform(1.0, kDepthM - 1.0)};
+    while (sc.world.clearance(p) < 0.6);
+    return p;
+  };
+  for (int id = 1; id <= people; ++id) {
+    sim::Person p;
+    p.id = id;
+    p.gait_phase0_rad = r.uniform(0.0, 2.0 * geometry::kPi);
+    sim::PathBuilder b(freePoint(), 0.0);
+    while (b.time() < duration_s) {
+      Vector2d next = freePoint();
+      // Pillars are thin: step around one by a way-point beside it.
+      for (const auto& o : sc.world.obstacles) {
+        const Vector2d a = b.position(), d = next - a;
+        const double t = std::clamp((o.center - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        if ((a + t * d - o.center).norm() < 0.6) next = o.center + Vector2d(0.0, 1.0);
+      }
+      b.walkTo(next, r.uniform(0.7, 1.4));
+      if (r.bernoulli(1.0 / 3.0)) b.stand(r.uniform(1.0, 5.0));
+    }
+    p.phases = b.build();
+    sc.people.push_back(p);
+  }
+  return sc;
+}
+
+int64_t procStatusKb(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(f, line))
+    if (line.compare(0, k.size(), k) == 0) return std::stoll(line.substr(k.size()));
+  return -1;
+}
+
+int64_t g_process_peak_kb = 0;
+bool g_digest = false;  // --digest (costs time inside the measured update)
+
+// Resets VmHWM to the current RSS (Linux >= 4.0), so each configuration's peak
+// is its own; the process peak is kept aside.
+bool resetPeakRss() {
+  g_process_peak_kb = std::max(g_process_peak_kb, procStatusKb("VmHWM"));
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  return static_cast<bool>(f);
+}
+
+double threadCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  // Nearest rank.
+  const double rank = std::ceil(q * static_cast<double>(v.size()));
+  const std::size_t i = static_cast<std::size_t>(std::clamp(rank - 1.0, 0.0, static_cast<double>(v.size() - 1)));
+  return v[i];
+}
+
+struct Row {
+  int sensors = 0, people = 0;
+  bool particle = false;
+  int64_t scans = 0;
+  double scans_per_s = 0;            ///< per second of CPU time
+  double median_ms = 0, p99_ms = 0, max_ms = 0;  ///< wall time per update
+  double p99_cpu_ms = 0;             ///< CPU time per update (immune to preemption by other processes)
+  double core_load = 0;              ///< CPU time / scene time: < 1 keeps up live
+  double wall_over_cpu = 0;          ///< > 1: the machine was busy with other work
+  double mean_tracks = 0;
+  int64_t rss_base_kb = 0, peak_growth_kb = 0, end_growth_kb = 0;
+  int64_t heap_kb = 0;       ///< heap in use by the pipeline at the end (its steady state)
+  int64_t peak_rss_kb = 0;   ///< VmHWM of the process that ran it (simulated scans included)
+  uint64_t digest = 0;
+};
+
+Row runOne(int sensors, int people, bool particle, double duration_s, double lead_in_s, uint64_t seed) {
+  const sim::Scenario sc = makeHall(sensors, people, duration_s, seed);
+  sim::SimOptions so;
+  so.lead_in_s = lead_in_s;
+  sim::SimOutput sim_out = sim::simulate(sc, so);
+  const int64_t measure_from_ns = sc.epoch_ns + static_cast<int64_t>(lead_in_s * 1e9);
+
+  Row row;
+  row.sensors = sensors;
+  row.people = people;
+  row.particle = particle;
+  row.rss_base_kb = procStatusKb("VmRSS");
+  const auto heap_base_kb = static_cast<int64_t>(mallinfo2().uordblks / 1024);
+  resetPeakRss();
+  {
+    tracker_app::OfflineOptions oo;
+    oo.model = particle ? "particle" : "kalman";
+    oo.reorder_window_s = 0.0;
+    tracker_app::TrackerPipeline pipe(sim_out.site, tracker_app::loadPipelineOptions(oo));
+    int64_t confirmed_sum = 0, confirmed_n = 0;
+    bool measuring = false;
+    uint64_t digest = 1469598103934665603ULL;  // FNV-1a of every tracks_t: same figure = same output
+    pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {
+      const std::vector<uint8_t> msg = tracker_app::encodeTracks(ev.stamp_ns, ev.update_seq, *ev.tracks, pipe.site());
+      if (g_digest)
+        for (uint8_t b : msg) digest = (digest ^ b) * 1099511628211ULL;
+      if (!measuring) return;
+      for (const auto& t : *ev.tracks) confirmed_sum += t.state == tracking::TrackState::kConfirmed;
+      ++confirmed_n;
+    };
+    std::vector<double> lat_ms, cpu_ms;
+    double busy_s = 0, cpu_s = 0;
+    for (const sensors::Scan& scan : sim_out.scans) {
+      const int s = pipe.sensorFor(scan);
+      measuring = scan.stamp_ns >= measure_from_ns;
+      const double c0 = threadCpuS();
+      const auto t0 = std::chrono::steady_clock::now();
+      pipe.addScan(s, scan);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dc = threadCpuS() - c0;
+      if (!measuring) continue;
+      lat_ms.push_back(dt * 1e3);
+      cpu_ms.push_back(dc * 1e3);
+      busy_s += dt;
+      cpu_s += dc;
+    }
+    pipe.flush();
+    row.scans = static_cast<int64_t>(lat_ms.size());
+    row.scans_per_s = cpu_s > 0 ? row.scans / cpu_s : 0;
+    row.median_ms = percentile(lat_ms, 0.5);
+    row.p99_ms = percentile(lat_ms, 0.99);
+    row.p99_cpu_ms = percentile(cpu_ms, 0.99);
+    row.max_ms = lat_ms.empty() ? 0 : *std::max_element(lat_ms.begin(), lat_ms.end());
+    row.core_load = cpu_s / duration_s;
+    row.wall_over_cpu = cpu_s > 0 ? busy_s / cpu_s : 0;
+    row.mean_tracks = confirmed_n ? static_cast<double>(confirmed_sum) / confirmed_n : 0;
+    row.end_growth_kb = procStatusKb("VmRSS") - row.rss_base_kb;
+    row.heap_kb = static_cast<int64_t>(mallinfo2().uordblks / 1024) - heap_base_kb;
+    row.digest = digest;
+  }
+  row.peak_growth_kb = procStatusKb("VmHWM") - row.rss_base_kb;
+  return row;
+}
+
+// Runs one configuration in a child process, so that its memory figures are
+// its own (no allocator reuse from an earlier configuration). Row is plain
+// data: it crosses the pipe as bytes.
+Row runForked(int sensors, int people, bool particle, double duration_s, double lead_in_s, uint64_t seed) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  std::cout << std::flush;
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    close(fd[0]);
+    int code = 0;
+    try {
+      Row r = runOne(sensors, people, particle, duration_s, lead_in_s, seed);
+      r.peak_rss_kb = std::max(g_process_peak_kb, procStatusKb("VmHWM"));
+      if (write(fd[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) code = 2;
+    } catch (const std::exception& e) {
+      std::cerr << "bench_tracker: " << e.what() << "\n";
+      code = 1;
+    }
+    close(fd[1]);
+    _exit(code);
+  }
+  close(fd[1]);
+  Row r;
+  const bool ok = read(fd[0], &r, sizeof r) == static_cast<ssize_t>(sizeof r);
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("configuration " + std::to_string(sensors) + "x" + std::to_string(people) + " failed");
+  return r;
+}
+
+std::vector<int> parseList(const std::string& s) {
+  std::vector<int> v;
+  std::stringstream ss(s);
+  std::string x;
+  while (std::getline(ss, x, ',')) v.push_back(std::stoi(x));
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string sensors_list = "1,4,16", people_list = "1,10,50,200", model = "kalman";
+  std::string pf_configs = "4x10,4x50,16x50,16x200";
+  double duration_s = 10.0, lead_in_s = 4.0;
+  uint64_t seed = 1;
+  int cpu = 0;
+  CLI::App app{"Tracker pipeline benchmark on one core (simulated hall, deterministic)"};
+  app.add_option("--sensors", sensors_list, "sensor counts, comma-separated (1..16)");
+  app.add_option("--people", people_list, "people counts, comma-separated");
+  app.add_option("--model", model, "kalman or particle for the matrix");
+  app.add_option("--pf", pf_configs, "SxP configurations also run with the particle filter ('' = none)");
+  app.add_option("--duration", duration_s, "measured scene time per configuration [s]");
+  app.add_option("--lead-in", lead_in_s, "empty hall first (background learning, not measured) [s]");
+  app.add_option("--seed", seed, "scene seed");
+  app.add_option("--cpu", cpu, "pin to this CPU (-1: no pinning)");
+  app.add_flag("--digest", g_digest, "print a digest of every configuration's TRACKS output (to check that an "
+               "optimisation changes no result; slows the timed updates)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (cpu >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu, &set);
+      if (sched_setaffinity(0, sizeof(set), &set) != 0) throw std::runtime_error("cannot pin to CPU " + std::to_string(cpu));
+    }
+    if (model != "kalman" && model != "particle") throw std::runtime_error("--model must be kalman or particle");
+    struct Run {
+      int sensors, people;
+      bool particle;
+    };
+    std::vector<Run> runs;
+    for (int s : parseList(sensors_list))
+      for (int p : parseList(people_list)) runs.push_back({s, p, model == "particle"});
+    std::stringstream pf(pf_configs);
+    std::string c;
+    while (std::getline(pf, c, ','))
+      if (const auto x = c.find('x'); x != std::string::npos)
+        runs.push_back({std::stoi(c.substr(0, x)), std::stoi(c.substr(x + 1)), true});
+    std::cout << "| sensors | people | model | scans | scans/s (CPU) | median ms | p99 ms | p99 ms (CPU) | max ms"
+                 " | core load | mean confirmed tracks | peak RSS MB | pipeline peak / heap MB |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    double worst_wall_over_cpu = 0;
+    for (const Run& run : runs) {
+      if (run.sensors < 1 || run.sensors > 16 || run.people < 0)
+        throw std::runtime_error("sensors must be 1..16 and people >= 0");
+      const Row r = runForked(run.sensors, run.people, run.particle, duration_s, lead_in_s, seed);
+      char line[512];
+      std::snprintf(line, sizeof line,
+                    "| %d | %d | %s | %lld | %.0f | %.3f | %.3f | %.3f | %.2f | %.3f | %.1f | %.0f | %.1f / %.1f |\n",
+                    r.sensors, r.people, r.particle ? "particle" : "kalman", static_cast<long long>(r.scans),
+                    r.scans_per_s, r.median_ms, r.p99_ms, r.p99_cpu_ms, r.max_ms, r.core_load, r.mean_tracks,
+                    r.peak_rss_kb / 1024.0, r.peak_growth_kb / 1024.0, r.heap_kb / 1024.0);
+      std::cout << line << std::flush;
+      worst_wall_over_cpu = std::max(worst_wall_over_cpu, r.wall_over_cpu);
+      if (g_digest)
+        std::fprintf(stderr, "bench_tracker: %dx%d %s output digest %016llx\n", r.sensors, r.people,
+                   r.particle ? "particle" : "kalman", static_cast<unsigned long long>(r.digest));
+    }
+    std::string l1, l5, l15;
+    std::ifstream("/proc/loadavg") >> l1 >> l5 >> l15;
+    const std::string load = l1 + " " + l5 + " " + l15;
+    std::cout << "\nwall/CPU time of the updates: at most " << worst_wall_over_cpu
+              << " (1 = the core was ours alone); load average at the end: " << load << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "bench_tracker: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
