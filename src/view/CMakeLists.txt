@@ -1,5 +1,6 @@
-# laflector-view: frames of a recording over the site (video, PNG, window).
+# laflector-view: frames of a recording or of live LCM traffic over the site
+# (video, PNG, window).
 laflector_add_library(view
-  SOURCES view.cpp run_view.cpp
-  DEPS laflector::plot laflector::analytics laflector::tracker_app laflector::sensors
-       opencv_imgcodecs opencv_videoio opencv_highgui)
+  SOURCES view.cpp run_view.cpp live_view.cpp view_output.cpp view_cli.cpp
+  DEPS laflector::plot laflector::analytics laflector::tracker_app laflector::sensors laflector::sensors_live laflector::detection
+       laflector::lcm_types CLI11::CLI11 opencv_imgcodecs opencv_videoio opencv_highgui)

@@ -19,24 +19,24 @@ namespace {
 
 using plot::Align;
 
+const cv::Scalar kGrey(170, 170, 170);  // a sensor that is not delivering
+
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
 
-/// Bounds: the site outline, the tracks, and the returns of the first
-/// seconds within view_range_m of their sensor.
-plot::Bounds viewBounds(const site::Site& site, const Recording& rec, const std::vector<geometry::Pose2>& poses,
+}  // namespace
+
+plot::Bounds viewBounds(const site::Site& site, const std::vector<const sensors::Scan*>& scans,
+                        const std::vector<geometry::Pose2>& poses, const std::vector<Eigen::Vector2d>& points,
                         const ViewOptions& o) {
   plot::Bounds b = plot::siteBounds(site);
-  for (const auto& t : rec.tracks.tracks)
-    for (const auto& s : t.samples) b.grow(s.x_m, s.y_m);
-  for (std::size_t k = 0; k < rec.scans.size(); ++k) {
-    const auto& scan = rec.scans[k];
-    if (nsToSeconds(scan.stamp_ns) > rec.t_begin_s + 3.0) break;
-    if (rec.sensor[k] < 0) continue;
-    const auto& T = poses[static_cast<std::size_t>(rec.sensor[k])];
+  for (const auto& p : points) b.grow(p.x(), p.y());
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const auto& scan = *scans[k];
+    const auto& T = poses[k];
     b.grow(T.x, T.y);
     for (std::size_t i = 0; i < scan.size(); ++i) {
       if (!scan.isReturn(i) || scan.ranges_m[i] > o.view_range_m) continue;
@@ -48,8 +48,6 @@ plot::Bounds viewBounds(const site::Site& site, const Recording& rec, const std:
   b.pad(0.5);
   return b;
 }
-
-}  // namespace
 
 Recording loadRecording(const site::Site& site, const std::string& path, const analytics::TrackSet* tracks,
                         const ViewOptions& o) {
@@ -157,7 +155,7 @@ std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t, const
 
 struct Renderer::Impl {
   const site::Site site;
-  const Recording& rec;
+  const Recording* rec = nullptr;  // log mode only
   ViewOptions opt;
   std::vector<geometry::Pose2> poses;
   plot::Bounds bounds;
@@ -165,23 +163,25 @@ struct Renderer::Impl {
   cv::Mat base;  // grid + site outline + fields of view
   cv::Rect map_area, panel;
   std::vector<double> fov_rad, range_m;  // per site sensor
-  std::unique_ptr<analytics::LiveCounter> counter;
+  std::unique_ptr<analytics::LiveCounter> counter;  // log mode
   double counter_t = -1e300;
 
-  Impl(const site::Site& s, const Recording& r, const ViewOptions& o) : site(s), rec(r), opt(o) {
+  Impl(const site::Site& s, const Recording* r, const plot::Bounds& b, const ViewOptions& o)
+      : site(s), rec(r), opt(o), bounds(b) {
     poses = tracker_app::sensorPoses(site);
-    bounds = viewBounds(site, rec, poses, opt);
     const int panel_w = std::max(240, opt.width_px / 4);
     panel = cv::Rect(opt.width_px - panel_w, 0, panel_w, opt.height_px);
     map_area = cv::Rect(56, 30, opt.width_px - panel_w - 56 - 16, opt.height_px - 30 - 62);
     view = std::make_unique<plot::MapView>(bounds, map_area);
     fov_rad.assign(site.sensors.size(), 0.0);
     range_m.assign(site.sensors.size(), 0.0);
-    for (std::size_t k = 0; k < rec.scans.size(); ++k) {
-      const int i = rec.sensor[k];
-      if (i < 0 || fov_rad[static_cast<std::size_t>(i)] != 0.0) continue;
-      fov_rad[static_cast<std::size_t>(i)] = std::abs(rec.scans[k].fovRad());
-      range_m[static_cast<std::size_t>(i)] = std::min<double>(rec.scans[k].range_max_m, opt.view_range_m);
+    if (rec) {
+      for (std::size_t k = 0; k < rec->scans.size(); ++k) {
+        const int i = rec->sensor[k];
+        if (i < 0 || fov_rad[static_cast<std::size_t>(i)] != 0.0) continue;
+        fov_rad[static_cast<std::size_t>(i)] = std::abs(rec->scans[k].fovRad());
+        range_m[static_cast<std::size_t>(i)] = std::min<double>(rec->scans[k].range_max_m, opt.view_range_m);
+      }
     }
     buildBase();
     counter = std::make_unique<analytics::LiveCounter>(site);
@@ -220,12 +220,12 @@ struct Renderer::Impl {
   std::vector<std::size_t> latestScans(double t) const {
     std::vector<std::size_t> out;
     const int64_t t_ns = secondsToNs(t);
-    auto it = std::upper_bound(rec.scans.begin(), rec.scans.end(), t_ns,
+    auto it = std::upper_bound(rec->scans.begin(), rec->scans.end(), t_ns,
                                [](int64_t v, const sensors::Scan& s) { return v < s.stamp_ns; });
     std::vector<char> seen(site.sensors.size(), 0);
-    for (std::size_t k = static_cast<std::size_t>(it - rec.scans.begin()); k-- > 0;) {
-      if (t_ns - rec.scans[k].stamp_ns > secondsToNs(0.5)) break;
-      const int i = rec.sensor[k];
+    for (std::size_t k = static_cast<std::size_t>(it - rec->scans.begin()); k-- > 0;) {
+      if (t_ns - rec->scans[k].stamp_ns > secondsToNs(0.5)) break;
+      const int i = rec->sensor[k];
       if (i < 0 || seen[static_cast<std::size_t>(i)]) continue;
       seen[static_cast<std::size_t>(i)] = 1;
       out.push_back(k);
@@ -233,15 +233,36 @@ struct Renderer::Impl {
     return out;
   }
 
+  /// Log mode: the frame of the recording at t.
   cv::Mat render(double t) {
-    cv::Mat img = base.clone();
+    Frame f;
     const auto scans = latestScans(t);
+    f.sensor_state.assign(site.sensors.size(), "no scan");
+    for (std::size_t k : scans) {
+      f.scans.push_back({rec->sensor[k], &rec->scans[k], false});
+      f.sensor_state[static_cast<std::size_t>(rec->sensor[k])].clear();
+      f.moving.insert(f.moving.end(), rec->moving[k].begin(), rec->moving[k].end());
+    }
+    f.tracks = tracksAt(rec->tracks, t, opt);
+    // Counts: line crossings accumulate in time order; seeking back restarts.
+    if (t < counter_t) counter = std::make_unique<analytics::LiveCounter>(site);
+    counter_t = t;
+    std::vector<analytics::LivePerson> people;
+    for (const auto& a : f.tracks) people.push_back({a.id, a.p.x(), a.p.y()});
+    f.counts = counter->update(t, people);
+    f.time_text = fmt("t = %.1f s", t - rec->t_begin_s) + fmt(" / %.1f s", rec->t_end_s - rec->t_begin_s);
+    f.progress = rec->t_end_s > rec->t_begin_s ? (t - rec->t_begin_s) / (rec->t_end_s - rec->t_begin_s) : 1.0;
+    f.tracks_source = rec->tracks_computed ? "tracks: laflector tracker" : "tracks: from CSV";
+    return draw(f);
+  }
+
+  cv::Mat draw(const Frame& f) {
+    cv::Mat img = base.clone();
     if (opt.raw_points) {
-      for (std::size_t k : scans) {
-        const auto& scan = rec.scans[k];
-        const int i = rec.sensor[k];
-        const auto& T = poses[static_cast<std::size_t>(i)];
-        const cv::Scalar c = sensorColor(i);
+      for (const auto& s : f.scans) {
+        const auto& scan = *s.scan;
+        const auto& T = poses[static_cast<std::size_t>(s.sensor)];
+        const cv::Scalar c = s.grey ? kGrey : sensorColor(s.sensor);
         for (std::size_t b = 0; b < scan.size(); ++b) {
           if (!scan.isReturn(b)) continue;
           const cv::Point p = view->toPxi(T * scan.point(b));
@@ -250,19 +271,16 @@ struct Renderer::Impl {
       }
     }
     if (opt.moving_points) {
-      for (std::size_t k : scans) {
-        for (const auto& q : rec.moving[k]) {
-          const cv::Point p = view->toPxi(q);
-          if (p.inside(map_area)) {
-            cv::circle(img, p, 3, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
-            cv::circle(img, p, 2, cv::Scalar(0, 220, 255), cv::FILLED, cv::LINE_AA);
-          }
+      for (const auto& q : f.moving) {
+        const cv::Point p = view->toPxi(q);
+        if (p.inside(map_area)) {
+          cv::circle(img, p, 3, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
+          cv::circle(img, p, 2, cv::Scalar(0, 220, 255), cv::FILLED, cv::LINE_AA);
         }
       }
     }
-    const auto tracks = tracksAt(rec.tracks, t, opt);
     const double ppm = view->pxPerMetre();
-    for (const auto& a : tracks) {
+    for (const auto& a : f.tracks) {
       const cv::Scalar c = plot::trackColor(a.id);
       if (opt.trails && a.trail.size() > 1) {
         std::vector<cv::Point> pts;
@@ -282,28 +300,26 @@ struct Renderer::Impl {
       }
       plot::putLabel(img, std::to_string(a.id), {p.x + r + 3, p.y - r}, 14, c * 0.7, plot::kPaper);
     }
-    drawPanel(img, t, tracks, scans);
+    drawPanel(img, f);
     return img;
   }
 
-  void drawPanel(cv::Mat& img, double t, const std::vector<TrackAt>& tracks, const std::vector<std::size_t>& scans) {
-    // Counts: line crossings accumulate in time order; seeking back restarts.
-    if (t < counter_t) counter = std::make_unique<analytics::LiveCounter>(site);
-    counter_t = t;
-    std::vector<analytics::LivePerson> people;
-    for (const auto& a : tracks) people.push_back({a.id, a.p.x(), a.p.y()});
-    const auto& c = counter->update(t, people);
+  void drawPanel(cv::Mat& img, const Frame& f) {
+    const auto& c = f.counts;
     const int x = panel.x + 16;
     int y = 34;
     plot::putText(img, site.name.empty() ? "LaFlector" : site.name, {x, y}, 20, plot::kInk, Align::kLeft, true);
     y += 24;
-    plot::putText(img, fmt("t = %.1f s", t - rec.t_begin_s) + fmt(" / %.1f s", rec.t_end_s - rec.t_begin_s), {x, y},
-                  14, plot::kMuted);
+    plot::putText(img, f.time_text, {x, y}, 14, plot::kMuted);
+    for (const auto& line : f.status_lines) {
+      y += 18;
+      plot::putText(img, line, {x, y}, 12, plot::kMuted);
+    }
     y += 40;
     plot::putText(img, std::to_string(c.people_total), {x, y}, 36, cv::Scalar(122, 80, 20), Align::kLeft, true);
     plot::putText(img, c.people_total == 1 ? "person" : "people", {x + 16 + 22 * static_cast<int>(std::to_string(c.people_total).size()), y}, 16, plot::kInk);
     y += 30;
-    for (std::size_t z = 0; z < site.zones.size() && y < img.rows - 120; ++z) {
+    for (std::size_t z = 0; z < site.zones.size() && z < c.zone_counts.size() && y < img.rows - 120; ++z) {
       cv::rectangle(img, {x, y - 11}, {x + 12, y + 1}, plot::palette(static_cast<int>(z) + 1), cv::FILLED);
       plot::putText(img, site.zones[z].name, {x + 20, y}, 14, plot::kInk);
       plot::putText(img, std::to_string(c.zone_counts[z]), {panel.x + panel.width - 16, y}, 14, plot::kInk,
@@ -311,32 +327,35 @@ struct Renderer::Impl {
       y += 22;
     }
     if (!site.lines.empty()) y += 8;
-    for (std::size_t l = 0; l < site.lines.size() && y < img.rows - 100; ++l) {
+    for (std::size_t l = 0; l < site.lines.size() && l < c.line_entries.size() && l < c.line_exits.size() &&
+                            y < img.rows - 100;
+         ++l) {
       plot::putText(img, site.lines[l].name, {x, y}, 14, plot::kInk);
       plot::putText(img, "in " + std::to_string(c.line_entries[l]) + "  out " + std::to_string(c.line_exits[l]),
                     {panel.x + panel.width - 16, y}, 14, plot::kInk, Align::kRight);
       y += 22;
     }
-    // Legend: sensors, moving points, tracks.
+    // Legend: sensors (with their state), moving points, tracks.
     y = std::max(y + 16, img.rows - 40 - 22 * static_cast<int>(site.sensors.size() + 2));
     for (std::size_t i = 0; i < site.sensors.size() && y < img.rows - 50; ++i) {
-      bool live = false;
-      for (std::size_t k : scans) live |= rec.sensor[k] == static_cast<int>(i);
-      cv::circle(img, {x + 5, y - 5}, 4, sensorColor(static_cast<int>(i)), cv::FILLED, cv::LINE_AA);
-      plot::putText(img, site.sensors[i].name + (live ? "" : " (no scan)"), {x + 16, y}, 13, plot::kMuted);
+      const std::string state = i < f.sensor_state.size() ? f.sensor_state[i] : std::string();
+      cv::circle(img, {x + 5, y - 5}, 4, state.empty() ? sensorColor(static_cast<int>(i)) : kGrey, cv::FILLED,
+                 cv::LINE_AA);
+      plot::putText(img, site.sensors[i].name + (state.empty() ? "" : " (" + state + ")"), {x + 16, y}, 13,
+                    plot::kMuted);
       y += 20;
     }
     cv::circle(img, {x + 5, y - 5}, 3, cv::Scalar(0, 220, 255), cv::FILLED, cv::LINE_AA);
     plot::putText(img, "moving points", {x + 16, y}, 13, plot::kMuted);
     y += 20;
-    plot::putText(img, rec.tracks_computed ? "tracks: laflector tracker" : "tracks: from CSV", {x, y}, 13,
-                  plot::kMuted);
-    // Time bar along the bottom of the map.
-    const double f = rec.t_end_s > rec.t_begin_s ? (t - rec.t_begin_s) / (rec.t_end_s - rec.t_begin_s) : 1.0;
-    const int by = img.rows - 10, bx0 = map_area.x, bx1 = map_area.x + map_area.width;
-    cv::line(img, {bx0, by}, {bx1, by}, cv::Scalar(220, 220, 220), 4);
-    cv::line(img, {bx0, by}, {bx0 + static_cast<int>(std::clamp(f, 0.0, 1.0) * (bx1 - bx0)), by},
-             cv::Scalar(122, 80, 20), 4);
+    plot::putText(img, f.tracks_source, {x, y}, 13, plot::kMuted);
+    if (f.progress >= 0) {
+      // Time bar along the bottom of the map.
+      const int by = img.rows - 10, bx0 = map_area.x, bx1 = map_area.x + map_area.width;
+      cv::line(img, {bx0, by}, {bx1, by}, cv::Scalar(220, 220, 220), 4);
+      cv::line(img, {bx0, by}, {bx0 + static_cast<int>(std::clamp(f.progress, 0.0, 1.0) * (bx1 - bx0)), by},
+               cv::Scalar(122, 80, 20), 4);
+    }
   }
 };
 
@@ -347,10 +366,41 @@ cv::Scalar Renderer::sensorColor(int i) {
   return c[((i % 6) + 6) % 6];
 }
 
-Renderer::Renderer(const site::Site& site, const Recording& rec, const ViewOptions& options)
-    : impl_(std::make_unique<Impl>(site, rec, options)) {}
+Renderer::Renderer(const site::Site& site, const Recording& rec, const ViewOptions& options) {
+  std::vector<const sensors::Scan*> scans;
+  std::vector<geometry::Pose2> poses;
+  const auto site_poses = tracker_app::sensorPoses(site);
+  // The returns of the first seconds widen the view.
+  for (std::size_t k = 0; k < rec.scans.size(); ++k) {
+    if (nsToSeconds(rec.scans[k].stamp_ns) > rec.t_begin_s + 3.0) break;
+    if (rec.sensor[k] < 0) continue;
+    scans.push_back(&rec.scans[k]);
+    poses.push_back(site_poses[static_cast<std::size_t>(rec.sensor[k])]);
+  }
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& t : rec.tracks.tracks)
+    for (const auto& s : t.samples) points.emplace_back(s.x_m, s.y_m);
+  impl_ = std::make_unique<Impl>(site, &rec, viewBounds(site, scans, poses, points, options), options);
+}
+Renderer::Renderer(const site::Site& site, const plot::Bounds& bounds, const ViewOptions& options)
+    : impl_(std::make_unique<Impl>(site, nullptr, bounds, options)) {}
+cv::Mat Renderer::draw(const Frame& frame) { return impl_->draw(frame); }
+void Renderer::setSensorView(int sensor, double fov_rad, double range_m) {
+  const auto i = static_cast<std::size_t>(sensor);
+  if (i >= impl_->fov_rad.size()) return;
+  impl_->fov_rad[i] = std::abs(fov_rad);
+  impl_->range_m[i] = std::min(range_m, impl_->opt.view_range_m);
+  impl_->buildBase();
+}
+bool Renderer::hasSensorView(int sensor) const {
+  const auto i = static_cast<std::size_t>(sensor);
+  return i < impl_->fov_rad.size() && impl_->fov_rad[i] > 0.0;
+}
 Renderer::~Renderer() = default;
-cv::Mat Renderer::render(double t_s) { return impl_->render(t_s); }
+cv::Mat Renderer::render(double t_s) {
+  if (!impl_->rec) throw ConfigError("Renderer::render(t) needs a recording; live frames go through draw()");
+  return impl_->render(t_s);
+}
 cv::Point Renderer::toPixel(const Eigen::Vector2d& p) const { return impl_->view->toPxi(p); }
 const plot::MapView& Renderer::mapView() const { return *impl_->view; }
 ViewOptions& Renderer::options() { return impl_->opt; }

@@ -5,9 +5,10 @@
 /// front end's foreground), tracks with id, velocity arrow, trail and
 /// way-points, and live counts per zone and counting line.
 ///
-/// A recording is first read into memory and tracked (unless a tracks CSV is
-/// given), so frames can be drawn at any time: headless to MP4/AVI and PNG
-/// snapshots, or in a window with pause, seek and speed.
+/// Log mode: a recording is first read into memory and tracked (unless a
+/// tracks CSV is given), so frames can be drawn at any time: headless to
+/// MP4/AVI and PNG snapshots, or in a window with pause, seek and speed.
+/// Live mode (live_view.cpp): the same drawing from LCM traffic as it comes.
 
 #include <cstdint>
 #include <memory>
@@ -16,6 +17,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "analytics/live_counter.h"
 #include "analytics/tracks.h"
 #include "plot/plot.h"
 #include "sensors/scan.h"
@@ -62,16 +64,51 @@ struct TrackAt {
   Eigen::Vector2d p{0, 0}, v{0, 0};
   std::vector<Eigen::Vector2d> trail;  ///< oldest first, ends at p
 };
+/// Bounds a view of these scans needs: the site (zones, lines, sensors) and
+/// every return within options.view_range_m of its sensor, padded 0.5 m.
+/// `poses[k]` is the site pose of `scans[k]`'s sensor.
+plot::Bounds viewBounds(const site::Site& site, const std::vector<const sensors::Scan*>& scans,
+                        const std::vector<geometry::Pose2>& poses, const std::vector<Eigen::Vector2d>& points,
+                        const ViewOptions& options);
+
 /// Tracks present at t_s (interpolated), with their trails.
 std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t_s, const ViewOptions& o);
 
-/// Draws frames of one recording.
+/// Everything one frame shows; log mode builds it from a Recording, live
+/// mode from the newest LCM messages. Pointers must outlive draw().
+struct Frame {
+  struct SensorScan {
+    int sensor = 0;                       ///< site sensor index
+    const sensors::Scan* scan = nullptr;  ///< its newest scan
+    bool grey = false;                    ///< drawn grey (the sensor is STALE/ERROR/ENDED)
+  };
+  std::vector<SensorScan> scans;
+  std::vector<Eigen::Vector2d> moving;    ///< moving points / detections, site frame
+  std::vector<TrackAt> tracks;
+  analytics::LiveCounts counts;           ///< shown in the panel (sized like the site's zones/lines)
+  /// Per site sensor: "" when it is fine, else a short state ("no scan", "STALE", ...).
+  std::vector<std::string> sensor_state;
+  std::string time_text;                  ///< e.g. "t = 3.0 s / 25.5 s" or "live 12.3 s"
+  double progress = -1.0;                 ///< time bar fraction in [0, 1]; < 0: no bar
+  std::string tracks_source;              ///< legend line, e.g. "tracks: from CSV"
+  std::vector<std::string> status_lines;  ///< extra panel lines (live: message counts)
+};
+
+/// Draws frames of one recording, or of live data.
 class Renderer {
  public:
   Renderer(const site::Site& site, const Recording& rec, const ViewOptions& options);
+  /// Live: a fixed view of `bounds` (no recording); fields of view come
+  /// with setSensorView().
+  Renderer(const site::Site& site, const plot::Bounds& bounds, const ViewOptions& options);
   ~Renderer();
   /// The frame at recording time t_s (seconds on the scans' clock).
   cv::Mat render(double t_s);
+  /// Draws a frame built by the caller (live mode).
+  cv::Mat draw(const Frame& frame);
+  /// Field of view [rad] and drawn range [m] of site sensor i (redraws the background).
+  void setSensorView(int sensor, double fov_rad, double range_m);
+  bool hasSensorView(int sensor) const;
   /// Where a site point lands in the frames.
   cv::Point toPixel(const Eigen::Vector2d& p) const;
   const plot::MapView& mapView() const;
@@ -97,7 +134,18 @@ struct RenderJob {
   std::string save_tracks;     ///< optional: write the tracks drawn (CSV t,track_id,x,y,vx,vy)
   std::string screenshot;      ///< window mode: save the first shown frame here too
   int exit_after_frames = 0;   ///< window mode: close after this many frames (tests)
+  std::string snapshot;        ///< optional: the last frame as PNG
   ViewOptions view;
+  // Live mode (instead of `input`).
+  bool live = false;
+  std::string lcm_url;         ///< empty: LCM_DEFAULT_URL, else LCM's default
+  /// Local tracking of the live scans: "auto" (when no TRACKS arrived for
+  /// tracks_timeout_s), "always" (ignore TRACKS), "never".
+  std::string live_tracker = "auto";
+  double tracks_timeout_s = 2.0;
+  double stale_after_s = 1.0;  ///< a sensor silent this long is drawn STALE [s]
+  double warmup_s = 2.0;       ///< wait this long for every sensor's first scan to fix the view [s]
+  std::vector<double> bounds_m;  ///< optional fixed view: xmin, ymin, xmax, ymax [m]
 };
 
 struct RenderResult {
@@ -106,7 +154,15 @@ struct RenderResult {
   int64_t scans = 0;
   int64_t tracks = 0;
   bool tracks_computed = false;
+  // Live mode.
+  int64_t messages = 0;         ///< LCM messages handled (scans, TRACKS, ...)
+  int64_t tracks_messages = 0;  ///< TRACKS messages
+  int64_t local_updates = 0;    ///< updates of the viewer's own tracker
 };
+
+/// Live mode of runView (job.live): LCM in, frames out until duration_s
+/// (wall clock), `q` in the window, or the end of a file:// provider.
+RenderResult runLiveView(const RenderJob& job);
 
 /// laflector-view's job. Throws ConfigError/InputError.
 RenderResult runView(const RenderJob& job);

@@ -1,0 +1,55 @@
+#pragma once
+/// @file Where laflector-view's frames go, for log and live mode alike: an
+/// OpenCV window (keys), a video file, a screenshot of the first frame shown
+/// and a snapshot of the last one.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "view/view.h"
+
+namespace laflector::view {
+
+/// A key of the window, by meaning.
+enum class ViewKey { kNone, kQuit, kPause, kSeekBack, kSeekForward, kStepBack, kStepForward, kHome, kEnd,
+                     kFaster, kSlower, kOther };
+/// Maps a cv::waitKeyEx() code (GTK/Qt on X11, and Windows arrow codes):
+/// space pause, q/Esc quit, left/right seek, ','/'.' step, Home/End, +/- speed.
+ViewKey viewKey(int code);
+
+/// Opens the video writer (.mp4 mp4v, .avi MJPG); throws ConfigError/InputError.
+cv::VideoWriter openVideo(const std::string& path, const ViewOptions& o);
+
+class FrameSink {
+ public:
+  /// Opens job.video_out when given and the window when job.window; `help`
+  /// is the key line drawn into window frames.
+  FrameSink(const RenderJob& job, const ViewOptions& o, std::string help);
+  ~FrameSink();
+  /// Writes `img` to the video, shows it (window), keeps it for the snapshot;
+  /// handles the toggles (t trails, w way-points, p raw points) into the
+  /// options it holds and returns the key pressed. `wait_ms` is how long
+  /// the window waits for a key (>= 1).
+  ViewKey show(const cv::Mat& img, int wait_ms = 1);
+  /// Draws the "paused" label into a frame.
+  static void markPaused(cv::Mat& img);
+  /// The window was closed by its user.
+  bool closed() const { return closed_; }
+  ViewOptions& options() { return options_; }
+  int64_t frames() const { return frames_; }
+  /// Writes the snapshot, closes video and window (idempotent).
+  void finish();
+
+ private:
+  const RenderJob& job_;
+  ViewOptions options_;
+  std::string help_;
+  cv::VideoWriter video_;
+  cv::Mat last_;
+  bool closed_ = false, finished_ = false;
+  int64_t frames_ = 0;
+};
+
+}  // namespace laflector::view
