@@ -293,5 +293,77 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
   }
 }
 
+TEST(LiveViewTest, WindowUnderXvfbFreezesOnPauseWhileMessagesArrive) {
+  if (testing::runCommand("command -v xvfb-run && command -v xwd && command -v xdotool").exit_code != 0)
+    GTEST_SKIP() << "xvfb-run, xwd (x11-apps) or xdotool missing";
+  const Scene s = makeScene("live_window");
+  const std::string url = udpmUrl();
+  // The live window (the viewer tracks nothing itself: TRACKS arrive); 3 s
+  // into the stream space pauses, 1.5 s later the X screen is dumped, 1 s
+  // later space resumes. The video records what the window shows.
+  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
+                                   << " --live --lcm-url '" << url << "' --window --duration 8" << boundsFlag()
+                                   << " --render " << s.dir << "/w.avi > " << s.dir << "/view.out 2>&1 &\n"
+                                   << "sleep 1\nlcm-logplayer -l '" << url << "' " << s.play_log << " > /dev/null &\n"
+                                   << "sleep 3\nxdotool mousemove 640 360 key space\nsleep 1.5\n"
+                                   << "xwd -root -silent > " << s.dir << "/screen.xwd\nsleep 1\nxdotool key space\n"
+                                   << "wait\n";
+  const auto r = testing::runCommand("xvfb-run -a -s '-screen 0 1920x1080x24' bash " + s.dir + "/run.sh", 90);
+  const std::string out = testing::readFile(s.dir + "/view.out");
+  ASSERT_EQ(r.exit_code, 0) << r.output << out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(paused at frame (\d+) after (\d+) messages \(tracks of t=([0-9.]+)\))")))
+      << out;
+  const int paused_at = std::stoi(m[1]);
+  const int64_t msgs_paused = std::stoll(m[2]);
+  const double t_paused = std::stod(m[3]);
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(resumed at frame (\d+) after (\d+) messages)"))) << out;
+  const int resumed_at = std::stoi(m[1]);
+  const int64_t msgs_resumed = std::stoll(m[2]);
+  // Data kept coming while paused (2.5 s of ~40 messages/s).
+  EXPECT_GT(msgs_resumed - msgs_paused, 50) << out;
+  ASSERT_GT(resumed_at - paused_at, 10) << out;
+
+  // The frames shown while paused are one and the same; after resuming the
+  // display moves on.
+  cv::VideoCapture cap(s.dir + "/w.avi");
+  ASSERT_TRUE(cap.isOpened());
+  std::vector<cv::Mat> frames;
+  for (cv::Mat f; cap.read(f);) frames.push_back(f.clone());
+  ASSERT_GT(static_cast<int>(frames.size()), resumed_at + 3);
+  const cv::Mat& frozen = frames[static_cast<std::size_t>(paused_at)];  // first frame drawn after the key
+  for (int k = paused_at; k < resumed_at; ++k) {
+    cv::Mat diff;
+    cv::absdiff(frames[static_cast<std::size_t>(k)], frozen, diff);
+    ASSERT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "frame " << k << " changed while paused";
+  }
+  cv::Mat diff;
+  cv::absdiff(frames[static_cast<std::size_t>(resumed_at + 2)], frozen, diff);
+  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 1000) << "the display did not resume";
+
+  // The X screen, dumped while paused, holds the paused frame, with each
+  // track of the shown TRACKS message in its colour where it is.
+  const cv::Mat screen = readXwd(s.dir + "/screen.xwd");
+  ASSERT_FALSE(screen.empty()) << "no X screenshot";
+  cv::Mat grey, mask;
+  cv::cvtColor(screen, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, mask, 8, 255, cv::THRESH_BINARY);
+  const cv::Rect win = cv::boundingRect(mask);
+  ASSERT_EQ(win.width, 1280) << "window size";
+  ASSERT_EQ(win.height, 720) << "window size";
+  cv::absdiff(screen(win), frozen, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  EXPECT_LT(mean[0] + mean[1] + mean[2], 6.0) << "the window does not show the paused frame (MJPG-decoded)";
+  ViewOptions o;
+  Renderer ren(s.site, bounds(), o);
+  Frame none;
+  const cv::Mat empty = ren.draw(none);
+  const auto* shown = sentAt(s, t_paused);
+  ASSERT_NE(shown, nullptr) << t_paused;
+  ASSERT_GE(shown->size(), 1u);
+  EXPECT_EQ(checkTracks(screen, win.tl(), *shown, ren, empty, s, t_paused), static_cast<int>(shown->size()));
+  EXPECT_NE(out.find("(TRACKS)"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace laflector::view
