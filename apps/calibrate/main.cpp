@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   app.add_option("--floor-plan", o.floor_plan, "map_server map.yaml to align the site to");
   app.add_option("--pin", o.pinned_sensor, "sensor that fixes the frame (default: the first)");
   app.add_option("--max-duration", o.max_duration_s, "use only the first seconds of the recording");
+  app.add_option("--skip", o.skip_s, "ignore the first seconds of the recording");
+  app.add_option("--recalibrate", o.recalibrate_sensor, "keep --site's poses, re-estimate only this sensor's");
   app.add_option("--lcm-url", o.lcm_url, "publish site_summary_t on SITE");
   app.add_option("--truth", o.truth_site, "site file with the true poses: print the errors (simulations)");
   bool no_people = false;

@@ -12,15 +12,19 @@ int main(int argc, char** argv) {
   int run = 1;
   uint64_t seed = 0;
   double duration = 0.0, lead_in = 0.0;
+  std::vector<std::string> bumps;
   app.add_option("--scenario", scenario, "single, two, crossing, behind, multi, crowd, standing, faults")->required();
   app.add_option("--run", run, "run 1..5 (crossing: 180, 180, 120, 90, 60 deg)")->check(CLI::Range(1, 5));
   app.add_option("--seed", seed, "extra seed (default 0); output is deterministic given scenario, run, seed");
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's own)");
   app.add_option("--lead-in", lead_in, "seconds of empty scene before the scenario starts (default 0)");
+  app.add_option("--bump", bumps, "SENSOR,T_S,DX_M,DY_M,DYAW_DEG: knock a sensor at scenario time T (repeatable)");
   CLI11_PARSE(app, argc, argv);
   try {
-    std::cout << laflector::sim::runSimulator(scenario, run, seed, out, duration, lead_in) << "\n";
+    std::vector<laflector::sim::SensorBump> b;
+    for (const auto& s : bumps) b.push_back(laflector::sim::parseSensorBump(s));
+    std::cout << laflector::sim::runSimulator(scenario, run, seed, out, duration, lead_in, b) << "\n";
   } catch (const std::exception& e) {
     std::cerr << "laflector-sim: " << e.what() << "\n";
     return 1;

@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   app.add_option("--options", o.options_path, "tracker options YAML (e.g. maps/tracker_default.yaml)");
   app.add_option("--detector-options", o.detector_options_path, "detector options YAML");
   app.add_option("--background", o.background_dir, "folder of learnt backgrounds <sensor>.yaml");
+  app.add_option("--bump-options", o.bump_options_path, "bumped-sensor check options YAML (maps/bump_default.yaml)");
+  app.add_option("--bump-reference", o.bump_reference_dir, "folder of reference backgrounds (default: the site map's)");
+  app.add_flag("--auto-recalibrate", o.auto_recalibrate, "recalibrate a bumped sensor in place from its next scans");
+  app.add_flag("--no-bump-check", [&](int64_t) { o.bump_check = false; }, "do not check sensors for bumps");
   app.add_option("--model", o.model, "motion model: kalman (default) or particle");
   app.add_option("--reorder-window", o.reorder_window_s, "reorder window [s] (offline 0.5, live 0.1)");
   app.add_option("--warmup", o.warmup_s, "offline: learn backgrounds from this much of the start first [s]");
@@ -31,6 +35,8 @@ int main(int argc, char** argv) {
     if (live) {
       l.site_path = o.site_path, l.options_path = o.options_path, l.detector_options_path = o.detector_options_path;
       l.background_dir = o.background_dir, l.model = o.model, l.tracks_csv = o.tracks_csv, l.quiet = o.quiet;
+      l.bump_options_path = o.bump_options_path, l.bump_reference_dir = o.bump_reference_dir;
+      l.auto_recalibrate = o.auto_recalibrate, l.bump_check = o.bump_check;
       if (app.count("--reorder-window")) l.reorder_window_s = o.reorder_window_s;
       laflector::tracker_app::runLive(l);
     } else {

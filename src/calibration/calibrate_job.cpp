@@ -13,9 +13,11 @@
 #include <laflector_lcm/site_summary_t.hpp>
 #include <nlohmann/json.hpp>
 
+#include "calibration/bump_check.h"
 #include "calibration/map_io.h"
 #include "common/error.h"
 #include "common/time.h"
+#include "mapping/background_model.h"
 #include "sensors/scan_source.h"
 
 namespace laflector::calibration {
@@ -23,6 +25,12 @@ namespace fs = std::filesystem;
 using geometry::Pose2;
 
 namespace {
+
+std::vector<Pose2> sensorPosesOf(const site::Site& site) {
+  std::vector<Pose2> poses;
+  for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
+  return poses;
+}
 
 void publishSummary(const std::string& url, const site::Site& site, const CalibrationResult& r) {
   lcm::LCM lc(url);
@@ -137,7 +145,10 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
       continue;
     }
     if (first_ns < 0) first_ns = scan.stamp_ns;
-    if (o.max_duration_s > 0 && scan.stamp_ns - first_ns > static_cast<int64_t>(o.max_duration_s * 1e9)) break;
+    if (scan.stamp_ns - first_ns < static_cast<int64_t>(o.skip_s * 1e9)) continue;
+    if (o.max_duration_s > 0 &&
+        scan.stamp_ns - first_ns > static_cast<int64_t>((o.skip_s + o.max_duration_s) * 1e9))
+      break;
     scan.sensor = s->name;
     auto& r = recs[s->name];
     r.sensor = s->name;
@@ -161,7 +172,27 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   std::vector<std::unique_ptr<SensorModel>> models;
   for (const auto& r : ordered) models.push_back(std::make_unique<SensorModel>(buildSensorModel(r, co)));
   const bool plan = !o.floor_plan.empty();
-  if (plan) {
+  const bool recal = !o.recalibrate_sensor.empty();
+  std::size_t recal_k = 0;
+  if (recal) {
+    if (plan) throw ConfigError("--recalibrate and --floor-plan cannot be combined");
+    const site::SensorConfig* rs = site.findByName(o.recalibrate_sensor);
+    if (!rs) throw ConfigError("--recalibrate: sensor '" + o.recalibrate_sensor + "' is not in " + o.site_path);
+    recal_k = static_cast<std::size_t>(rs - site.sensors.data());
+    for (const auto& s : site.sensors)
+      if (!s.pose) throw ConfigError("--recalibrate: " + o.site_path + " has no pose for '" + s.name + "' (calibrate it first)");
+    if (site.sensors.size() < 2) throw ConfigError("--recalibrate needs at least two sensors");
+  }
+  CalibrationResult r;
+  if (recal) {
+    const Pose2 before = *site.sensors[recal_k].pose;
+    r = recalibrateSensor(models, sensorPosesOf(site), recal_k, ordered[recal_k], co);
+    const Pose2 d = before.inverse() * r.T_site_sensor[recal_k];
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "recalibrated %s: moved %.1f cm, %.2f deg (in its old frame: %.3f, %.3f m)\n",
+                  o.recalibrate_sensor.c_str(), 100.0 * std::hypot(d.x, d.y), geometry::radToDeg(d.yaw), d.x, d.y);
+    out << buf;
+  } else if (plan) {
     // The floor plan is model 0, pinned at the identity: it fixes the frame.
     const FloorPlan fp = loadFloorPlan(o.floor_plan);
     if (fp.occupied_m.empty()) throw InputError(o.floor_plan + ": the floor plan has no occupied cell");
@@ -174,7 +205,7 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
     co.pinned_sensor = pin;
     co.pinned_pose = ps->poseOrIdentity();  // keeps the user's frame when the pinned pose is given
   }
-  CalibrationResult r = calibrateModels(models, co);
+  if (!recal) r = calibrateModels(models, co);
   if (plan) {
     // Drop the floor plan from the per-sensor results.
     r.sensors.erase(r.sensors.begin());
@@ -201,6 +232,23 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   for (const auto& m : models) envs.push_back(&m->env);
   const FusedMapFiles mf = writeFusedMap(envs, r.T_site_sensor, map_dir.string());
   job.map_yaml = mf.yaml;
+  for (std::size_t i = 0; i < ordered.size(); ++i) {
+    // The per-beam background the tracker learns online, learnt here over the
+    // calibration recording: the reference a bump is detected against.
+    mapping::BackgroundModel bg;
+    for (const auto& sc : ordered[i].scans) {
+      try {
+        bg.update(sc);
+      } catch (const InputError&) {
+        // another beam layout than the first scan's: not this background
+      }
+    }
+    if (bg.beams() == 0) continue;
+    const std::string p = (map_dir / ("background_" + site.sensors[i].name + ".yaml")).string();
+    fs::create_directories(map_dir);
+    bg.save(p);
+    job.background_files.push_back(p);
+  }
   site.map = fs::relative(fs::absolute(mf.yaml), fs::absolute(out_dir)).string();
   fs::create_directories(out_dir);
   site::saveSite(site, o.out_path);

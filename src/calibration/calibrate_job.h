@@ -27,6 +27,11 @@ struct CalibrateJobOptions {
   std::string truth_site;    ///< --truth: a site file with the true poses (simulations): prints the errors
   bool use_people = true;    ///< --no-people turns the people term off
   double max_duration_s = 0; ///< --max-duration: use only the first seconds (0 = all)
+  double skip_s = 0;         ///< --skip: ignore the first seconds (e.g. before a bump); --max-duration counts after it
+  /// --recalibrate SENSOR: the site's poses are kept and only this sensor's
+  /// pose is re-estimated (from its pose in --site) against the others'
+  /// static environments in the recording, e.g. after it was bumped.
+  std::string recalibrate_sensor;
 };
 
 struct CalibrateJobResult {
@@ -34,6 +39,10 @@ struct CalibrateJobResult {
   CalibrationResult calibration;    ///< one entry per site sensor, in site order
   std::vector<std::unique_ptr<SensorModel>> models;  ///< site sensors (a floor plan is not among them)
   std::string overlay_png, map_yaml;
+  /// Per site sensor the learnt background (mapping::BackgroundModel) over
+  /// the recording, saved as background_<sensor>.yaml beside map_yaml: the
+  /// reference laflector-tracker and laflector-node check for bumps against.
+  std::vector<std::string> background_files;
   int64_t scans_read = 0;
   int64_t scans_ignored = 0;        ///< scans of topics not in the site file
   /// With --truth: per sensor (site order) the error relative to the pinned

@@ -83,12 +83,20 @@ StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans
     if (cnt < o.min_stable_fraction * r.size()) continue;
     env.static_range_m[i] = static_cast<float>(sum / cnt);
   }
+  completeStaticEnvironment(env, o);
+  return env;
+}
 
+void completeStaticEnvironment(StaticEnvironment& env, const StaticEnvironmentOptions& o) {
+  const std::size_t n = env.beams();
+  env.points.clear();
+  env.normals.clear();
+  env.segments.clear();
   // Points, one per beam, then voxel-subsampled; segments between neighbours.
   std::vector<Eigen::Vector2d> beam_pt(n);
   std::vector<bool> has(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    if (std::isnan(env.static_range_m[i])) continue;
+    if (!(env.static_range_m[i] <= o.max_range_m)) continue;  // NaN: no static surface
     const double a = env.angle_min_rad + static_cast<double>(i) * env.angle_increment_rad;
     beam_pt[i] = Eigen::Vector2d(std::cos(a), std::sin(a)) * env.static_range_m[i];
     has[i] = true;
@@ -140,7 +148,6 @@ StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans
     if (n.dot(env.points[k]) > 0) n = -n;  // towards the sensor
     env.normals[k] = n;
   }
-  return env;
 }
 
 std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const StaticEnvironment& env,

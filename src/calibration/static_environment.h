@@ -63,6 +63,10 @@ struct StaticEnvironment {
 StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans,
                                          const StaticEnvironmentOptions& options = {});
 
+/// Fills points, normals and segments of `env` from its sensor, beam
+/// geometry and static_range_m (e.g. a background loaded from a file).
+void completeStaticEnvironment(StaticEnvironment& env, const StaticEnvironmentOptions& options = {});
+
 struct MovingPointOptions {
   /// A return this much shorter than the static range is foreground [m].
   double foreground_margin_m = 0.2;

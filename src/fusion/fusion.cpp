@@ -42,6 +42,11 @@ void ScanVisibility::setScan(int sensor, std::shared_ptr<const sensors::Scan> sc
   person_beams_[sensor] = std::move(person_beams);
 }
 
+void ScanVisibility::setPose(int sensor, const geometry::Pose2& T_site_sensor) {
+  if (sensor < 0 || sensor >= static_cast<int>(T_sensor_site_.size())) return;
+  T_sensor_site_[static_cast<std::size_t>(sensor)] = T_site_sensor.inverse();
+}
+
 Visibility ScanVisibility::query(int sensor, const Eigen::Vector2d& p_site, const std::vector<Eigen::Vector2d>&,
                                  int) const {
   if (sensor < 0 || sensor >= static_cast<int>(scans_.size()) || !scans_[sensor]) return Visibility::kUnknown;

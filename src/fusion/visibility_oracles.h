@@ -38,6 +38,8 @@ class ScanVisibility final : public tracking::VisibilityOracle {
                std::shared_ptr<const std::vector<uint8_t>> person_beams = nullptr);
   tracking::Visibility query(int sensor, const Eigen::Vector2d& p_site, const std::vector<Eigen::Vector2d>& targets,
                              int self) const override;
+  /// A new pose of sensor i (recalibrated in place).
+  void setPose(int sensor, const geometry::Pose2& T_site_sensor);
 
  private:
   std::vector<geometry::Pose2> T_sensor_site_;

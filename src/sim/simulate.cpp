@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -203,16 +204,37 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
     std::vector<int64_t> hit_ids;
   };
   std::vector<Item> items;
+  out.site_bumped = out.site;
+  for (const auto& b : opt.bumps) {
+    int found = 0;
+    for (const auto& s : sc.sensors) found += s.name == b.sensor;
+    if (found == 0) throw ConfigError("bump: scenario '" + sc.name + "' has no sensor '" + b.sensor + "'");
+    for (const auto& b2 : opt.bumps)
+      if (&b2 != &b && b2.sensor == b.sensor) throw ConfigError("bump: sensor '" + b.sensor + "' is bumped twice");
+  }
   for (std::size_t si = 0; si < sc.sensors.size(); ++si) {
-    const SensorSpec& s = sc.sensors[si];
-    const SensorView v = makeView(sc.world, s);
-    const int64_t period = periodNs(s.rate_hz);
-    const int64_t phase = secondsToNs(s.phase_s);
+    const SensorSpec& s0 = sc.sensors[si];
+    const SensorView v0 = makeView(sc.world, s0);
+    // After a bump the sensor scans from its new pose.
+    SensorSpec s1 = s0;
+    double bump_t = std::numeric_limits<double>::infinity();
+    for (const auto& b : opt.bumps) {
+      if (b.sensor != s0.name) continue;
+      bump_t = b.t_s;
+      s1.pose = s0.pose * b.delta;
+      out.site_bumped.sensors[si].pose = s1.pose;
+    }
+    const SensorView v1 = std::isfinite(bump_t) ? makeView(sc.world, s1) : v0;
+    const int64_t period = periodNs(s0.rate_hz);
+    const int64_t phase = secondsToNs(s0.phase_s);
     std::vector<double> range;
     std::vector<int> owner;
     for (int64_t k = 0; phase + k * period < duration_ns; ++k) {
       const int64_t t_ns = phase + k * period;
       const double t = nsToSeconds(t_ns) - lead;  // scenario time
+      const bool bumped = t >= bump_t;
+      const SensorSpec& s = bumped ? s1 : s0;
+      const SensorView& v = bumped ? v1 : v0;
       if (faultActive(s, Fault::Kind::kStop, t)) continue;
       castScan(sc, s, v, bodiesAt(sc, t), range, owner);
       Rng rng(mixSeed(mixSeed(sc.rng_seed, 1000 + si), static_cast<uint64_t>(k)));
@@ -281,6 +303,34 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
     }
   }
   return out;
+}
+
+SensorBump parseSensorBump(const std::string& text) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : text) {
+    if (c == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  f.push_back(cur);
+  const std::string usage = "--bump '" + text + "': expected SENSOR,T_S,DX_M,DY_M,DYAW_DEG";
+  if (f.size() != 5 || f[0].empty()) throw ConfigError(usage);
+  double v[4];
+  for (int i = 0; i < 4; ++i) {
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(f[static_cast<std::size_t>(i) + 1], &used);
+    } catch (const std::exception&) {
+      throw ConfigError(usage);
+    }
+    if (used != f[static_cast<std::size_t>(i) + 1].size() || !std::isfinite(v[i])) throw ConfigError(usage);
+  }
+  if (v[0] < 0) throw ConfigError(usage + " (T_S >= 0)");
+  return {f[0], v[0], geometry::Pose2(v[1], v[2], geometry::degToRad(v[3]))};
 }
 
 site::Site makeSite(const Scenario& sc) {
@@ -420,16 +470,18 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
     if (!f) throw Error(path + ": write failed");
   }
   site::saveSite(out.site, dir + "/site.yaml");
+  if (!opt.bumps.empty()) site::saveSite(out.site_bumped, dir + "/site_bumped.yaml");
   saveWorld(sc.world, dir + "/world.yaml");
 }
 
 std::string runSimulator(const std::string& name, int run, uint64_t seed, const std::string& out_dir,
-                         double duration_s, double lead_in_s) {
+                         double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps) {
   if (duration_s < 0 || lead_in_s < 0) throw ConfigError("--duration and --lead-in must be >= 0");
   const Scenario sc = makeScenario(name, run, seed);
   SimOptions opt;
   opt.duration_s = duration_s;
   opt.lead_in_s = lead_in_s;
+  opt.bumps = bumps;
   const SimOutput out = simulate(sc, opt);
   writeOutputs(out, out_dir, opt);
   std::map<int64_t, int> ids;

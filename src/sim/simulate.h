@@ -19,6 +19,18 @@
 
 namespace laflector::sim {
 
+/// A sensor knocked to another pose mid-recording: from scenario time t_s on
+/// it scans from T_site_sensor * delta (delta in its own frame), while the
+/// site file keeps the pose it had.
+struct SensorBump {
+  std::string sensor;
+  double t_s = 0.0;       ///< scenario time (after any lead-in) [s]
+  geometry::Pose2 delta;  ///< T_before_after
+};
+
+/// Parses "SENSOR,T_S,DX_M,DY_M,DYAW_DEG" (laflector-sim --bump); throws ConfigError.
+SensorBump parseSensorBump(const std::string& text);
+
 struct SimOptions {
   double duration_s = 0.0;       ///< 0 = the scenario's own duration
   /// Seconds of empty scene (no people) before the scenario starts, e.g. for
@@ -28,6 +40,9 @@ struct SimOptions {
   double lead_in_s = 0.0;
   bool write_bag = true;         ///< writeOutputs(): also DIR/scans.bag
   bool write_lcmlog = true;      ///< writeOutputs(): DIR/scans.lcmlog
+  /// Sensors bumped mid-recording (at most one bump per sensor); each must
+  /// name a scenario sensor (ConfigError otherwise).
+  std::vector<SensorBump> bumps;
 };
 
 /// One person in one ground-truth frame.
@@ -45,6 +60,8 @@ struct GroundTruthRow {
 struct SimOutput {
   Scenario scenario;
   site::Site site;                        ///< the true site (sensor names, topics, poses, zones, door line)
+  /// The true site after every bump (same as `site` without bumps).
+  site::Site site_bumped;
   std::vector<sensors::Scan> scans;       ///< all sensors, sorted by (stamp_ns, sensor index)
   std::vector<GroundTruthRow> ground_truth;  ///< sorted by (stamp_ns, person_id)
   /// Per scan (same index as `scans`): person ids hit by at least one beam.
@@ -64,13 +81,15 @@ sensors::Scan simulateScan(const Scenario& scenario, std::size_t sensor_index, d
 site::Site makeSite(const Scenario& scenario);
 
 /// Writes DIR/scans.lcmlog (SCAN_<name> and GROUND_TRUTH), DIR/scans.bag,
-/// DIR/gt_tracks.csv, DIR/site.yaml and DIR/world.yaml; creates DIR.
+/// DIR/gt_tracks.csv, DIR/site.yaml and DIR/world.yaml (and, with bumps,
+/// DIR/site_bumped.yaml: the true poses after them); creates DIR.
 void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions& options = {});
 /// The gt CSV text: header `t,person_id,x,y,vx,vy,sitting,visible,hits`.
 std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows);
 
 /// What the app does: makeScenario + simulate + writeOutputs. Returns a one-line summary.
 std::string runSimulator(const std::string& scenario, int run, uint64_t seed, const std::string& out_dir,
-                         double duration_s = 0.0, double lead_in_s = 0.0);
+                         double duration_s = 0.0, double lead_in_s = 0.0,
+                         const std::vector<SensorBump>& bumps = {});
 
 }  // namespace laflector::sim

@@ -13,6 +13,7 @@
 #include "common/time.h"
 #include "detection/lcm_detection_codec.h"
 #include "sensors/lcm_scan_codec.h"
+#include "tracker_app/bump_guard.h"
 #include "tracker_app/track_output.h"
 
 namespace laflector::tracker_app {
@@ -101,6 +102,10 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.options_path = o.options_path;
   oo.detector_options_path = o.detector_options_path;
   oo.background_dir = o.background_dir;
+  oo.bump_options_path = o.bump_options_path;
+  oo.bump_reference_dir = o.bump_reference_dir;
+  oo.auto_recalibrate = o.auto_recalibrate;
+  oo.bump_check = o.bump_check;
   oo.model = o.model;
   oo.reorder_window_s = o.reorder_window_s;
   TrackerPipeline pipe(site, loadPipelineOptions(oo));
@@ -120,6 +125,10 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
     lcm.publish("TRACKS", buf.data(), static_cast<unsigned int>(buf.size()));
     ++result.tracks_published;
     if (csv) csv->write(ev.stamp_ns, *ev.tracks, site);
+  };
+  pipe.on_bump = [&](const calibration::BumpEvent& e) {
+    if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
+    result.bump_events.push_back(e);
   };
   if (!o.quiet)
     std::cerr << "laflector-tracker: live on " << (o.lcm_url.empty() ? "the default LCM URL" : o.lcm_url) << ", "
@@ -154,6 +163,10 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
         st.state = h.last_wall_us < 0 ? laflector_lcm::sensor_status_t::STATE_STARTING
                    : since > o.stale_after_s ? laflector_lcm::sensor_status_t::STATE_STALE
                                              : laflector_lcm::sensor_status_t::STATE_OK;
+        const BumpGuard* guard = pipe.bumpGuard();
+        const bool bumped = guard && guard->watch(static_cast<int>(i)).state() == calibration::BumpState::kBumped;
+        if (bumped && st.state == laflector_lcm::sensor_status_t::STATE_OK)
+          st.state = laflector_lcm::sensor_status_t::STATE_BUMPED;
         st.scan_rate_hz = h.scans_in_period / period_s;
         h.scans_in_period = 0;
         st.scans_total = h.scans_total;
@@ -162,8 +175,16 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
         st.beams_invalid = h.invalid;
         st.reconnects = 0;
         st.seconds_since_last_scan = since;
-        st.background_mismatch = -1.0;
+        st.background_mismatch = guard ? guard->watch(static_cast<int>(i)).mismatch() : -1.0;
         st.last_error = h.last_error.empty() ? pipe.counters()[i].last_error : h.last_error;
+        if (bumped) {
+          // The newest bump event of this sensor says what is going on.
+          for (auto it = result.bump_events.rbegin(); it != result.bump_events.rend(); ++it)
+            if (it->sensor == static_cast<int>(i)) {
+              st.last_error = it->message;
+              break;
+            }
+        }
         lcm.publish(site.sensors[i].statusChannel(), &st);
         ++result.status_published;
       }

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "tracker_app/offline.h"
 
@@ -19,6 +20,10 @@ struct LiveOptions {
   std::string options_path;
   std::string detector_options_path;
   std::string background_dir;
+  std::string bump_options_path;  ///< see OfflineOptions
+  std::string bump_reference_dir;
+  bool auto_recalibrate = false;
+  bool bump_check = true;
   std::string model;
   std::string tracks_csv;         ///< optional copy of what is published
   double reorder_window_s = 0.1;  ///< live latency/robustness trade-off [s]
@@ -36,6 +41,7 @@ struct LiveResult {
   int64_t status_published = 0;
   int64_t unique_tracks = 0;
   int64_t bad_messages = 0;
+  std::vector<calibration::BumpEvent> bump_events;
 };
 
 /// Runs until duration_s elapses or *stop becomes true.

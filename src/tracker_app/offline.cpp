@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -11,6 +12,7 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/time.h"
+#include "tracker_app/bump_guard.h"
 #include "tracker_app/track_output.h"
 
 namespace laflector::tracker_app {
@@ -92,6 +94,10 @@ PipelineOptions loadPipelineOptions(const OfflineOptions& o) {
   if (!(o.reorder_window_s >= 0.0)) throw ConfigError("--reorder-window must be >= 0");
   p.reorder_window_s = o.reorder_window_s;
   p.background_dir = o.background_dir;
+  if (!o.bump_options_path.empty()) p.bump = calibration::BumpWatchOptions::fromYaml(o.bump_options_path);
+  if (o.auto_recalibrate) p.bump.auto_recalibrate = true;
+  p.bump_reference_dir = o.bump_reference_dir;
+  p.bump_check = o.bump_check;
   return p;
 }
 
@@ -116,6 +122,9 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       confirmed_rows.push_back({ev.stamp_ns, t.id, t.x.head<2>()});
     }
     r.max_concurrent = std::max(r.max_concurrent, confirmed);
+  };
+  pipe.on_bump = [&](const calibration::BumpEvent& e) {
+    if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
   };
 
   // Single-sensor site: every scan of the recording's one scan topic feeds
@@ -191,7 +200,17 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     const auto& c = pipe.counters()[i];
     r.sensors.push_back({site.sensors[i].name, fed_topic[i], c.scans, c.detections, c.dropped});
     r.scans += c.scans;
+    if (const BumpGuard* g = pipe.bumpGuard()) {
+      SensorSummary& x = r.sensors.back();
+      const auto& w = g->watch(static_cast<int>(i));
+      x.bump_reference = g->referencePath(static_cast<int>(i));
+      x.mismatch_mean = w.verdicts() > 0 ? w.sumMismatch() / static_cast<double>(w.verdicts()) : -1.0;
+      x.mismatch_max = w.maxMismatch();
+      x.bump_excluded = c.bump_excluded;
+      x.bump_state = calibration::bumpStateName(w.state());
+    }
   }
+  if (const BumpGuard* g = pipe.bumpGuard()) r.bump_events = g->events();
   r.rows = static_cast<int64_t>(r.track_rows.size());
   staticStructureCheck(pipe, confirmed_rows, r);
   const auto poses = sensorPoses(site);
@@ -250,9 +269,27 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
   for (std::size_t i = 0; i < r.sensors.size(); ++i) {
     const auto& x = r.sensors[i];
     s << (i ? ",\n" : "\n") << "    {\"name\": \"" << jsonEscape(x.name) << "\", \"topic\": \"" << jsonEscape(x.topic)
-      << "\", \"scans\": " << x.scans << ", \"detections\": " << x.detections << ", \"dropped\": " << x.dropped << "}";
+      << "\", \"scans\": " << x.scans << ", \"detections\": " << x.detections << ", \"dropped\": " << x.dropped
+      << ", \"bump_reference\": \"" << jsonEscape(x.bump_reference) << "\", \"background_mismatch_mean\": "
+      << x.mismatch_mean << ", \"background_mismatch_max\": " << x.mismatch_max
+      << ", \"bump_excluded_scans\": " << x.bump_excluded << ", \"bump_state\": \""
+      << (x.bump_state.empty() ? "off" : x.bump_state) << "\"}";
   }
-  s << "\n  ]\n}\n";
+  s << "\n  ],\n  \"bump_threshold\": " << p.bump.check.threshold << ",\n  \"bump_events\": [";
+  for (std::size_t i = 0; i < r.bump_events.size(); ++i) {
+    const auto& e = r.bump_events[i];
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", nsToSeconds(e.stamp_ns));
+    s << (i ? ",\n" : "\n") << "    {\"t\": " << t << ", \"sensor\": \"" << jsonEscape(e.sensor_name)
+      << "\", \"event\": \"" << calibration::bumpEventName(e.kind) << "\", \"mismatch\": " << e.mismatch;
+    if (e.kind == calibration::BumpEvent::Kind::kRecalibrated ||
+        e.kind == calibration::BumpEvent::Kind::kRecalibrationFailed) {
+      s << ", \"new_pose\": {\"x\": " << e.new_pose.x << ", \"y\": " << e.new_pose.y
+        << ", \"yaw_deg\": " << geometry::radToDeg(e.new_pose.yaw) << "}, \"residual_rms_m\": " << e.residual_rms_m;
+    }
+    s << ", \"message\": \"" << jsonEscape(e.message) << "\"}";
+  }
+  s << (r.bump_events.empty() ? "]\n}\n" : "\n  ]\n}\n");
   return s.str();
 }
 

@@ -24,6 +24,10 @@ struct OfflineOptions {
   std::string options_path;       ///< --options: tracker options YAML (default: built-in = maps/tracker_default.yaml)
   std::string detector_options_path;  ///< --detector-options
   std::string background_dir;     ///< --background
+  std::string bump_options_path;  ///< --bump-options: calibration::BumpWatchOptions YAML (maps/bump_default.yaml)
+  std::string bump_reference_dir; ///< --bump-reference: folder of reference backgrounds (default: see PipelineOptions)
+  bool auto_recalibrate = false;  ///< --auto-recalibrate: recalibrate a bumped sensor in place (overrides the YAML)
+  bool bump_check = true;         ///< false: --no-bump-check
   std::string model;              ///< --model kalman|particle (overrides the options file)
   double reorder_window_s = 0.5;  ///< --reorder-window [s]
   /// --warmup: the backgrounds are first learnt from this much of the
@@ -42,6 +46,11 @@ struct SensorSummary {
   int64_t scans = 0;
   int64_t detections = 0;
   int64_t dropped = 0;
+  std::string bump_reference;       ///< reference background file; empty: not watched
+  double mismatch_mean = -1.0;      ///< mean windowed background mismatch (-1: no verdict)
+  double mismatch_max = -1.0;
+  int64_t bump_excluded = 0;        ///< scans left out of tracking (bumped / suspect)
+  std::string bump_state;           ///< at the end: no_reference, ok, suspect, bumped
 };
 
 struct OfflineResult {
@@ -59,6 +68,7 @@ struct OfflineResult {
   double max_on_static_s = 0;
   int64_t max_on_static_track = -1;
   std::vector<SensorSummary> sensors;
+  std::vector<calibration::BumpEvent> bump_events;
   std::string skips;           ///< skip summary
   std::vector<TrackRow> track_rows;  ///< confirmed tracks per update (what the CSV holds by default)
   std::vector<Eigen::Vector2d> background_points;  ///< learnt static points, site frame (for pictures)

@@ -6,6 +6,7 @@
 #include "common/time.h"
 #include "fusion/reorder_buffer.h"
 #include "fusion/site_frame.h"
+#include "tracker_app/bump_guard.h"
 
 namespace laflector::tracker_app {
 
@@ -44,6 +45,9 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   tracker_.setClutterMap(&clutter_);
   impl_ = std::make_unique<Impl>(secondsToNs(options_.reorder_window_s), &skips_);
   options_.detector.validate("detector options");
+  if (options_.bump_check)
+    bump_ = std::make_unique<BumpGuard>(
+        site_, options_.bump, bumpReferenceDir(site_, options_.bump_reference_dir, options_.background_dir));
 }
 
 TrackerPipeline::~TrackerPipeline() = default;
@@ -72,8 +76,8 @@ detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
     const site::SensorConfig& cfg = site_.sensors[sensor];
     det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
     if (!options_.background_dir.empty() && options_.detector.use_background) {
-      const std::string path = options_.background_dir + "/" + cfg.name + ".yaml";
-      if (std::filesystem::exists(path))
+      const std::string path = calibration::findBackgroundFile(options_.background_dir, cfg.name);
+      if (!path.empty())
         det->setBackground(mapping::BackgroundModel::load(path, options_.detector.background));
     }
   }
@@ -83,6 +87,7 @@ detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
   if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return;
   if (!sensors::checkScan(scan).empty()) return;
+  if (bump_ && !bump_->matchesReference(sensor, scan)) return;  // moved since calibration: not this background
   auto& det = detectorFor(sensor);
   if (!det.background()) return;
   try {
@@ -116,6 +121,31 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   }
   auto& det = detectors_[sensor];
   detectorFor(sensor);
+  if (bump_) {
+    BumpGuard::Verdict v = bump_->add(sensor, scan, sensorPoses(site_));
+    for (const auto& e : bump_->takeNewEvents())
+      if (on_bump) on_bump(e);
+    if (v.recalibrated) {
+      // Resume with the new pose and a background learnt from the scans it
+      // was estimated from (the old one describes the old view).
+      site_.sensors[sensor].pose = v.pose;
+      visibility_->setPose(sensor, v.pose);
+      det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+      if (options_.detector.use_background) {
+        mapping::BackgroundModel bg(options_.detector.background);
+        for (const auto& s : v.scans) bg.update(s);
+        det->setBackground(std::move(bg));
+      }
+    }
+    if (!v.use) {
+      // A bumped sensor's detections would be placed wrong and its scan would
+      // mislead the occlusion reasoning: neither is used.
+      ++c.bump_excluded;
+      c.last_stamp_ns = std::max(c.last_stamp_ns, scan.stamp_ns);
+      visibility_->setScan(sensor, nullptr);
+      return;
+    }
+  }
   detection::SensorDetections dets;
   try {
     dets = det->process(scan);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/bump_check.h"
 #include "common/skip_counter.h"
 #include "detection/detection.h"
 #include "detection/detection_pipeline.h"
@@ -20,6 +21,7 @@
 namespace laflector::tracker_app {
 
 struct Item;  // one released unit of the reorder window (tracker_pipeline.cpp)
+class BumpGuard;
 
 struct PipelineOptions {
   tracking::TrackerOptions tracker;
@@ -28,8 +30,16 @@ struct PipelineOptions {
   /// runs use a larger window (latency costs nothing there).
   double reorder_window_s = 0.1;
   fusion::VisibilityOptions visibility;
-  /// Optional folder of learnt backgrounds (laflector-map): <dir>/<sensor>.yaml.
+  /// Optional folder of learnt backgrounds (laflector-map, laflector-calibrate):
+  /// <dir>/background_<sensor>.yaml, or <dir>/<sensor>.yaml.
   std::string background_dir;
+  /// Bumped-sensor guard (see tracker_app/bump_guard.h); active for every
+  /// sensor with a reference background.
+  calibration::BumpWatchOptions bump;
+  /// Folder of the reference backgrounds; empty: background_dir, else the
+  /// folder of the site's `map:` (laflector-calibrate's output).
+  std::string bump_reference_dir;
+  bool bump_check = true;  ///< false: no guard at all
 };
 
 struct SensorCounters {
@@ -38,6 +48,7 @@ struct SensorCounters {
   int64_t detections = 0;     ///< person detections produced/received
   int64_t dropped = 0;        ///< late, duplicated, or bad
   int64_t last_stamp_ns = -1; ///< newest stamp accepted
+  int64_t bump_excluded = 0;  ///< scans left out of tracking: the sensor is bumped (or suspect)
   std::string last_error;
 };
 
@@ -78,6 +89,10 @@ class TrackerPipeline {
 
   /// Called after every tracker update.
   std::function<void(const UpdateEvent&)> on_update;
+  /// Called at every bump event (bumped, cleared, recalibrated, refused).
+  std::function<void(const calibration::BumpEvent&)> on_bump;
+  /// The bumped-sensor guard, nullptr when off.
+  const BumpGuard* bumpGuard() const { return bump_.get(); }
 
   const tracking::Tracker& tracker() const { return tracker_; }
   const std::vector<SensorCounters>& counters() const { return counters_; }
@@ -102,6 +117,7 @@ class TrackerPipeline {
   std::vector<int64_t> warmup_first_ns_;
   tracking::Tracker tracker_;
   std::unique_ptr<Impl> impl_;
+  std::unique_ptr<BumpGuard> bump_;
   int64_t updates_ = 0;
   std::vector<tracking::TrackView> published_;
 };
