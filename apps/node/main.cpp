@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   app.add_flag("--detections", o.detections, "also publish DETECTIONS_<name> (detections on the node)");
   app.add_option("--background", o.background, "learnt background_<name>.yaml (default: learn online)");
   app.add_option("--detector-options", o.detector_options, "detector options YAML");
+  app.add_option("--bump-reference", o.bump_reference, "reference background_<name>.yaml: report bumps on STATUS");
+  app.add_option("--bump-options", o.bump_options, "bump check options YAML (maps/bump_default.yaml)");
   app.add_option("--mount", o.mount, "scan plane height: leg or torso")->check(CLI::IsMember({"leg", "torso"}));
   app.add_flag("--quiet", o.node.quiet, "no log lines");
   CLI11_PARSE(app, argc, argv);

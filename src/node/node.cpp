@@ -39,6 +39,7 @@ struct Node::Impl {
   SourceFactory factory;
   std::unique_ptr<lcm::LCM> lcm;
   std::vector<ScanHook> hooks;
+  std::function<BackgroundCheck()> background_check;
   NodeStats stats;
   // status bookkeeping
   int8_t state = laflector_lcm::sensor_status_t::STATE_STARTING;
@@ -63,6 +64,14 @@ struct Node::Impl {
     int8_t s = state;
     if (s == laflector_lcm::sensor_status_t::STATE_OK && st.seconds_since_last_scan > 2.0)
       s = laflector_lcm::sensor_status_t::STATE_STALE;
+    if (background_check) {
+      const BackgroundCheck c = background_check();
+      st.background_mismatch = c.mismatch;
+      if (c.bumped && s == laflector_lcm::sensor_status_t::STATE_OK) {
+        s = laflector_lcm::sensor_status_t::STATE_BUMPED;
+        if (!c.message.empty()) st.last_error = c.message;
+      }
+    }
     st.state = forced_state >= 0 ? forced_state : s;
     lcm->publish(options.status_channel, &st);
     ++stats.status_published;
@@ -89,6 +98,7 @@ Node::Node(NodeOptions options, SourceFactory factory) : impl_(std::make_unique<
 Node::~Node() = default;
 
 void Node::addScanHook(ScanHook hook) { impl_->hooks.push_back(std::move(hook)); }
+void Node::setBackgroundCheck(std::function<BackgroundCheck()> check) { impl_->background_check = std::move(check); }
 lcm::LCM& Node::lcm() { return *impl_->lcm; }
 
 NodeStats Node::run() {

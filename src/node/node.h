@@ -60,6 +60,14 @@ using SourceFactory = std::function<std::unique_ptr<sensors::ScanSource>()>;
 /// Hook for per-sensor detections (DETECTIONS_<name>).
 using ScanHook = std::function<void(const sensors::Scan& scan, lcm::LCM& lcm)>;
 
+/// What STATUS_<name> reports about the sensor's scans against its
+/// reference background (laflector-node --bump-reference).
+struct BackgroundCheck {
+  double mismatch = -1.0;  ///< sensor_status_t.background_mismatch; -1 unknown
+  bool bumped = false;     ///< state BUMPED (while it would otherwise be OK)
+  std::string message;     ///< last_error while bumped
+};
+
 class Node {
  public:
   /// Throws ConfigError on bad options (sensor name, speed < 0) and
@@ -70,6 +78,8 @@ class Node {
   Node& operator=(const Node&) = delete;
 
   void addScanHook(ScanHook hook);
+  /// Asked at every STATUS_<name> (from the thread that runs run()).
+  void setBackgroundCheck(std::function<BackgroundCheck()> check);
   /// Runs until the input ends, a limit is reached or requestStop(); returns
   /// the totals. A recording that cannot be opened throws InputError.
   NodeStats run();

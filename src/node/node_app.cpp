@@ -5,10 +5,12 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "calibration/bump_check.h"
 #include "common/error.h"
 #include "common/time.h"
 #include "detection/detection_pipeline.h"
 #include "detection/lcm_detection_codec.h"
+#include "mapping/background_model.h"
 #include "sensors/hwdriver_source.h"
 #include "sensors/lcm_live_source.h"
 #include "sensors/sim_hokuyo_device.h"
@@ -92,11 +94,42 @@ NodeStats runNodeApp(const NodeAppOptions& options) {
     throw ConfigError("laflector-node: --background and --detector-options need --detections");
   }
   Node node(o.node, factory);
+  std::shared_ptr<calibration::BumpWatch> watch;
+  const std::string reference = o.bump_reference.empty() ? o.background : o.bump_reference;
+  if (!reference.empty()) {
+    const calibration::BumpWatchOptions bo = o.bump_options.empty()
+                                                 ? calibration::BumpWatchOptions()
+                                                 : calibration::BumpWatchOptions::fromYaml(o.bump_options);
+    watch = std::make_shared<calibration::BumpWatch>(
+        calibration::staticEnvironmentFromBackground(mapping::BackgroundModel::load(reference)), bo);
+    auto message = std::make_shared<std::string>();
+    const std::string sensor = o.node.sensor;
+    const bool quiet = o.node.quiet;
+    node.addScanHook([watch, message, sensor, quiet, bo](const sensors::Scan& scan, lcm::LCM&) {
+      if (!watch->add(scan)) return;
+      if (watch->state() == calibration::BumpState::kBumped) {
+        *message = "sensor " + sensor + " BUMPED: background mismatch " + std::to_string(watch->mismatch()) +
+                   " above " + std::to_string(bo.check.threshold) + " for " + std::to_string(bo.hold_s) +
+                   " s; recalibrate it (laflector-calibrate --recalibrate " + sensor + ")";
+        if (!quiet) std::cerr << "laflector-node[" << sensor << "]: " << *message << "\n";
+      }
+    });
+    node.setBackgroundCheck([watch, message] {
+      BackgroundCheck c;
+      c.mismatch = watch->mismatch();
+      c.bumped = watch->state() == calibration::BumpState::kBumped;
+      c.message = *message;
+      return c;
+    });
+  } else if (!o.bump_options.empty()) {
+    throw ConfigError("laflector-node: --bump-options needs --bump-reference or --background");
+  }
   if (pipe) {
     const std::string channel = o.detections_channel.empty() ? "DETECTIONS_" + o.node.sensor : o.detections_channel;
     auto skipped = std::make_shared<int64_t>(0);
     const bool quiet = o.node.quiet;
-    node.addScanHook([pipe, channel, skipped, quiet](const sensors::Scan& scan, lcm::LCM& lcm) {
+    node.addScanHook([pipe, channel, skipped, quiet, watch](const sensors::Scan& scan, lcm::LCM& lcm) {
+      if (watch && !watch->useDetections()) return;  // moved since calibration: they would be placed wrong
       try {
         const auto msg = detection::toLcm(pipe->process(scan));
         lcm.publish(channel, &msg);

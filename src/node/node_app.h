@@ -26,6 +26,12 @@ struct NodeAppOptions {
   std::string detector_options;  ///< --detector-options: DetectorOptions YAML
   std::string mount = "leg";     ///< --mount: leg or torso (scan plane height)
   std::string detections_channel;  ///< empty = "DETECTIONS_" + sensor
+  /// --bump-reference: the sensor's reference background (background_<name>.yaml
+  /// beside a calibrated site's map); empty = --background when given. With
+  /// one, STATUS_<name> carries background_mismatch and BUMPED, and
+  /// DETECTIONS_<name> are withheld while the sensor is suspect or bumped.
+  std::string bump_reference;
+  std::string bump_options;        ///< --bump-options: calibration::BumpWatchOptions YAML
 };
 
 /// Builds the source, runs the node, prints a one-line summary to stderr

@@ -307,16 +307,8 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
 
 SensorBump parseSensorBump(const std::string& text) {
   std::vector<std::string> f;
-  std::string cur;
-  for (char c : text) {
-    if (c == ',') {
-      f.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  f.push_back(cur);
+  std::istringstream in(text + ",");
+  for (std::string field; std::getline(in, field, ',');) f.push_back(field);
   const std::string usage = "--bump '" + text + "': expected SENSOR,T_S,DX_M,DY_M,DYAW_DEG";
   if (f.size() != 5 || f[0].empty()) throw ConfigError(usage);
   double v[4];

@@ -3,3 +3,7 @@ if(TARGET laflector-calibrate AND TARGET laflector-tracker)
     DEPS laflector::site laflector::eval nlohmann_json::nlohmann_json TIMEOUT 600)
   add_dependencies(bump_app_test laflector-calibrate laflector-sim laflector-tracker)
 endif()
+if(TARGET laflector_tracker_app AND TARGET laflector_calibration_job)
+  laflector_add_test(bump_live_test SOURCES bump_live_test.cpp
+    DEPS laflector::tracker_app laflector::calibration_job laflector::node laflector::sim laflector::sensors TIMEOUT 300)
+endif()
