@@ -366,6 +366,8 @@ cv::Scalar Renderer::sensorColor(int i) {
   return c[((i % 6) + 6) % 6];
 }
 
+cv::Scalar Renderer::staleColor() { return kGrey; }
+
 Renderer::Renderer(const site::Site& site, const Recording& rec, const ViewOptions& options) {
   std::vector<const sensors::Scan*> scans;
   std::vector<geometry::Pose2> poses;

@@ -115,6 +115,8 @@ class Renderer {
   ViewOptions& options();
   /// Sensor colour (site sensor index i).
   static cv::Scalar sensorColor(int i);
+  /// Colour of the points of a sensor that is not delivering (STALE, ERROR, ENDED).
+  static cv::Scalar staleColor();
 
  private:
   struct Impl;

@@ -49,11 +49,20 @@ struct Scene {
   std::vector<std::pair<int, sensors::Scan>> scans;  // (site sensor, scan) in time order
 };
 
-Scene makeScene(const std::string& name) {
+struct SceneOptions {
+  double lead_in_s = 0.0;     ///< empty room first
+  double duration_s = 8.0;
+  bool tracks = true;         ///< send the tracker's TRACKS too
+  int silent_sensor = -1;     ///< this sensor's scans stop ...
+  double silent_after_s = 0;  ///< ... this long after the first scan
+};
+
+Scene makeScene(const std::string& name, const SceneOptions& so = {}) {
   Scene s;
   s.dir = testing::makeTempDir(name);
   const std::string bin = testing::binDir();
-  auto r = testing::runCommand(bin + "/laflector-sim --scenario two --duration 8 --out " + s.dir + "/sim");
+  auto r = testing::runCommand(bin + "/laflector-sim --scenario two --duration " + std::to_string(so.duration_s) +
+                               " --lead-in " + std::to_string(so.lead_in_s) + " --out " + s.dir + "/sim");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   r = testing::runCommand(bin + "/laflector-tracker --quiet --site " + s.dir + "/sim/site.yaml --input " + s.dir +
                           "/sim/scans.lcmlog --tracks-csv " + s.dir + "/tracks.csv --tracks-lcmlog " + s.dir + "/tracks.lcmlog");
@@ -73,7 +82,9 @@ Scene makeScene(const std::string& name) {
     std::string data;
   };
   std::vector<Event> events;
-  for (const std::string log : {s.dir + "/sim/scans.lcmlog", s.dir + "/tracks.lcmlog"}) {
+  std::vector<std::string> logs{s.dir + "/sim/scans.lcmlog"};
+  if (so.tracks) logs.push_back(s.dir + "/tracks.lcmlog");
+  for (const std::string& log : logs) {
     lcm::LogFile in(log, "r");
     EXPECT_TRUE(in.good()) << log;
     if (!in.good()) continue;
@@ -83,6 +94,13 @@ Scene makeScene(const std::string& name) {
     }
   }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
+  if (so.silent_sensor >= 0 && !events.empty()) {
+    const std::string channel = s.site.sensors[static_cast<std::size_t>(so.silent_sensor)].channel;
+    const int64_t t_stop = events.front().timestamp + static_cast<int64_t>(so.silent_after_s * 1e6);
+    events.erase(std::remove_if(events.begin(), events.end(),
+                                [&](const Event& e) { return e.channel == channel && e.timestamp >= t_stop; }),
+                 events.end());
+  }
   s.play_log = s.dir + "/play.lcmlog";
   lcm::LogFile out(s.play_log, "w");
   for (auto& e : events) {
@@ -151,7 +169,7 @@ plot::Bounds bounds() { return plot::Bounds{kBounds[0], kBounds[2], kBounds[1], 
 /// (+ `offset`, the window's place on a screen), and that a metre beside it
 /// the frame holds no more of that colour than the empty background does.
 int checkTracks(const cv::Mat& img, cv::Point offset, const std::vector<SentTrack>& tracks, Renderer& r,
-                const cv::Mat& empty, const Scene& s, double t_s) {
+                const cv::Mat& empty, const std::map<int64_t, std::vector<SentTrack>>& history, double t_s) {
   int checked = 0;
   for (const auto& a : tracks) {
     const Eigen::Vector2d p(a.x, a.y);
@@ -163,8 +181,8 @@ int checkTracks(const cv::Mat& img, cv::Point offset, const std::vector<SentTrac
       // Skip places another disc or this track's trail (last 5 s) may cover.
       bool covered = false;
       for (const auto& b : tracks) covered |= b.id != a.id && (Eigen::Vector2d(b.x, b.y) - q).norm() < 0.8;
-      for (auto it = s.tracks.lower_bound(static_cast<int64_t>((t_s - 5.5) * 1e6));
-           it != s.tracks.end() && it->first <= static_cast<int64_t>(t_s * 1e6 + 1); ++it)
+      for (auto it = history.lower_bound(static_cast<int64_t>((t_s - 5.5) * 1e6));
+           it != history.end() && it->first <= static_cast<int64_t>(t_s * 1e6 + 1); ++it)
         for (const auto& b : it->second) covered |= b.id == a.id && (Eigen::Vector2d(b.x, b.y) - q).norm() < 0.6;
       if (covered) continue;
       EXPECT_LE(colorNear(img, r.toPixel(q) + offset, c, 4, 30), colorNear(empty, r.toPixel(q), c, 4, 30))
@@ -173,6 +191,55 @@ int checkTracks(const cv::Mat& img, cv::Point offset, const std::vector<SentTrac
     ++checked;
   }
   return checked;
+}
+
+struct ColourCount {
+  int n = 0, own = 0;         ///< returns checked; with the expected colour
+  int n_alone = 0, other = 0; ///< returns far from the other sensor's; with its colour
+};
+
+/// Colours at the returns of sensor k's newest scan at t_s (of two sensors):
+/// `expect` where no person is and no later-drawn sensor's return lies on
+/// top, the other sensor's colour where that one has no return near. Where
+/// the site's drawing already holds a colour (a zone outline on a wall) the
+/// colour tells nothing and the return is not counted.
+ColourCount sensorColours(const Scene& s, const cv::Mat& img, const cv::Mat& empty, Renderer& ren, std::size_t k,
+                          double t_s, const cv::Scalar& expect, const std::vector<Eigen::Vector2d>& people) {
+  const auto poses = tracker_app::sensorPoses(s.site);
+  std::vector<const sensors::Scan*> newest(s.site.sensors.size(), nullptr);
+  for (const auto& [i, scan] : s.scans)
+    if (nsToSeconds(scan.stamp_ns) <= t_s + 0.05) newest[static_cast<std::size_t>(i)] = &scan;
+  const auto returns = [&](std::size_t i) {
+    std::vector<Eigen::Vector2d> out;
+    if (!newest[i]) return out;
+    for (std::size_t b = 0; b < newest[i]->size(); ++b)
+      if (newest[i]->isReturn(b)) out.push_back(poses[i] * newest[i]->point(b));
+    return out;
+  };
+  const auto near = [](const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& q, double d) {
+    for (const auto& p : pts)
+      if ((p - q).norm() < d) return true;
+    return false;
+  };
+  const std::size_t j = 1 - k;
+  const auto mine = returns(k), theirs = returns(j);
+  const cv::Scalar cj = Renderer::sensorColor(static_cast<int>(j));
+  ColourCount c;
+  for (const auto& q : mine) {
+    if (q.x() < kBounds[0] + 0.5 || q.x() > kBounds[2] - 0.5 || q.y() < kBounds[1] + 0.5 || q.y() > kBounds[3] - 0.5)
+      continue;
+    if (near(people, q, 0.8)) continue;
+    const cv::Point px = ren.toPixel(q);
+    if ((j < k || !near(theirs, q, 0.06)) && colorNear(empty, px, expect, 2, 45) == 0) {  // drawn in site order
+      ++c.n;
+      c.own += colorNear(img, px, expect, 2, 45) > 0;
+    }
+    if (!near(theirs, q, 0.08) && colorNear(empty, px, cj, 2, 45) == 0) {
+      ++c.n_alone;
+      c.other += colorNear(img, px, cj, 2, 45) > 0;
+    }
+  }
+  return c;
 }
 
 TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
@@ -240,56 +307,20 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
   const auto* shown = sentAt(s, t_last);
   ASSERT_NE(shown, nullptr);
   ASSERT_GE(shown->size(), 1u);
-  EXPECT_EQ(checkTracks(last, {0, 0}, *shown, ren, empty, s, t_last), static_cast<int>(shown->size()));
+  EXPECT_EQ(checkTracks(last, {0, 0}, *shown, ren, empty, s.tracks, t_last), static_cast<int>(shown->size()));
 
-  // Returns of sensor k in sensor k's colour: its newest scan at that time,
-  // where no person is and no later-drawn sensor's return lies on top; and
-  // not in the other sensor's colour where that one sees nothing near.
-  const auto poses = tracker_app::sensorPoses(s.site);
-  std::vector<const sensors::Scan*> newest(s.site.sensors.size(), nullptr);
-  for (const auto& [k, scan] : s.scans)
-    if (nsToSeconds(scan.stamp_ns) <= t_last + 0.05) newest[static_cast<std::size_t>(k)] = &scan;
-  const auto returns = [&](std::size_t k) {
-    std::vector<Eigen::Vector2d> out;
-    for (std::size_t b = 0; b < newest[k]->size(); ++b)
-      if (newest[k]->isReturn(b)) out.push_back(poses[k] * newest[k]->point(b));
-    return out;
-  };
-  const auto near = [](const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& q, double d) {
-    for (const auto& p : pts)
-      if ((p - q).norm() < d) return true;
-    return false;
-  };
-  for (std::size_t k = 0; k < newest.size(); ++k) {
-    ASSERT_NE(newest[k], nullptr);
-    const std::size_t j = 1 - k;  // the other sensor
-    const auto mine = returns(k), theirs = returns(j);
-    int n = 0, own = 0, n_alone = 0, other = 0;
-    const cv::Scalar ck = Renderer::sensorColor(static_cast<int>(k)), cj = Renderer::sensorColor(static_cast<int>(j));
-    for (const auto& q : mine) {
-      if (q.x() < kBounds[0] + 0.5 || q.x() > kBounds[2] - 0.5 || q.y() < kBounds[1] + 0.5 || q.y() > kBounds[3] - 0.5)
-        continue;
-      bool person = false;
-      for (const auto& a : *shown) person |= (Eigen::Vector2d(a.x, a.y) - q).norm() < 0.8;
-      if (person) continue;
-      const cv::Point px = ren.toPixel(q);
-      // (Where the site's drawing already has a sensor's colour, e.g. a zone
-      // outline on a wall, the colour tells nothing.)
-      if ((j < k || !near(theirs, q, 0.06)) && colorNear(empty, px, ck, 2, 45) == 0) {  // drawn in site order
-        ++n;
-        own += colorNear(last, px, ck, 2, 45) > 0;
-      }
-      if (!near(theirs, q, 0.08) && colorNear(empty, px, cj, 2, 45) == 0) {
-        ++n_alone;
-        other += colorNear(last, px, cj, 2, 45) > 0;
-      }
-    }
+  // Returns of each sensor in that sensor's colour.
+  std::vector<Eigen::Vector2d> people;
+  for (const auto& a : *shown) people.emplace_back(a.x, a.y);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto c = sensorColours(s, last, empty, ren, k, t_last, Renderer::sensorColor(static_cast<int>(k)), people);
     const std::string name = s.site.sensors[k].name;
-    ASSERT_GT(n, 40) << name;
-    EXPECT_GT(own, 0.8 * n) << name << ": " << own << " of " << n;
-    ASSERT_GT(n_alone, 10) << name;
-    EXPECT_LT(other, 0.1 * n_alone) << name << ": " << other << " of " << n_alone;
-    std::printf("%s: own colour at %d of %d returns, other colour at %d of %d\n", name.c_str(), own, n, other, n_alone);
+    std::printf("%s: own colour at %d of %d returns, other colour at %d of %d\n", name.c_str(), c.own, c.n, c.other,
+                c.n_alone);
+    ASSERT_GT(c.n, 40) << name;
+    EXPECT_GT(c.own, 0.8 * c.n) << name << ": " << c.own << " of " << c.n;
+    ASSERT_GT(c.n_alone, 10) << name;
+    EXPECT_LT(c.other, 0.1 * c.n_alone) << name << ": " << c.other << " of " << c.n_alone;
   }
 }
 
@@ -361,8 +392,149 @@ TEST(LiveViewTest, WindowUnderXvfbFreezesOnPauseWhileMessagesArrive) {
   const auto* shown = sentAt(s, t_paused);
   ASSERT_NE(shown, nullptr) << t_paused;
   ASSERT_GE(shown->size(), 1u);
-  EXPECT_EQ(checkTracks(screen, win.tl(), *shown, ren, empty, s, t_paused), static_cast<int>(shown->size()));
+  EXPECT_EQ(checkTracks(screen, win.tl(), *shown, ren, empty, s.tracks, t_paused), static_cast<int>(shown->size()));
   EXPECT_NE(out.find("(TRACKS)"), std::string::npos) << out;
+}
+
+TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
+  // Scans only (no tracker running); room_east goes silent 5 s in.
+  SceneOptions so;
+  so.lead_in_s = 2.0;  // the viewer's tracker learns the empty room first
+  so.duration_s = 10.0;
+  so.tracks = false;
+  so.silent_sensor = 1;
+  so.silent_after_s = 5.0;
+  const Scene s = makeScene("live_auto", so);
+  const std::string url = udpmUrl();
+  // The view listens 8.5 s from 1 s before the stream: its last frame is
+  // 2.5 s after room_east's last scan (STALE after 1 s).
+  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
+                                   << " --live --lcm-url '" << url << "' --duration 8.5" << boundsFlag()
+                                   << " --snapshot " << s.dir << "/last.png --save-tracks " << s.dir
+                                   << "/recv.csv > " << s.dir << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '"
+                                   << url << "' " << s.play_log << " > /dev/null\nwait %1\n";
+  const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
+  const std::string out = testing::readFile(s.dir + "/view.out");
+  ASSERT_EQ(r.exit_code, 0) << r.output << out;
+  EXPECT_NE(out.find(" 0 TRACKS, "), std::string::npos) << out;
+  EXPECT_NE(out.find("(viewer's tracker)"), std::string::npos) << out;
+
+  // The viewer's tracks follow the simulated people (ground truth).
+  const auto rows = readRows(s.dir + "/recv.csv");
+  ASSERT_GT(rows.size(), 20u) << out;
+  const double t_last = rows.back().t;
+  std::map<int64_t, std::vector<SentTrack>> drawn;
+  for (const auto& row : rows) drawn[std::llround(row.t * 1e6)].push_back({row.id, row.x, row.y});
+  const auto& shown = drawn.rbegin()->second;
+  std::ifstream gt(s.dir + "/sim/gt_tracks.csv");
+  std::string line;
+  std::getline(gt, line);
+  std::vector<Eigen::Vector2d> truth;  // people at the ground-truth frame nearest t_last
+  double best_dt = 1e9;
+  while (std::getline(gt, line)) {
+    double t = 0, x = 0, y = 0;
+    long long id = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lld,%lf,%lf", &t, &id, &x, &y) != 4) continue;
+    const double dt = std::abs(t - t_last);
+    if (dt < best_dt - 1e-6) {
+      best_dt = dt;
+      truth.clear();
+    }
+    if (std::abs(dt - best_dt) < 1e-6) truth.emplace_back(x, y);
+  }
+  ASSERT_LT(best_dt, 0.06);
+  ASSERT_GE(shown.size(), 1u);
+  for (const auto& a : shown) {
+    double d = 1e9;
+    for (const auto& p : truth) d = std::min(d, (p - Eigen::Vector2d(a.x, a.y)).norm());
+    EXPECT_LT(d, 0.5) << "track " << a.id << " is no simulated person";
+  }
+
+  // Drawn where they are; room_west's returns in its colour, the silent
+  // room_east's last returns grey.
+  const cv::Mat last = cv::imread(s.dir + "/last.png");
+  ASSERT_FALSE(last.empty());
+  ViewOptions o;
+  Renderer ren(s.site, bounds(), o);
+  Frame none;
+  const cv::Mat empty = ren.draw(none);
+  EXPECT_EQ(checkTracks(last, {0, 0}, shown, ren, empty, drawn, t_last), static_cast<int>(shown.size()));
+  std::vector<Eigen::Vector2d> people;
+  for (const auto& a : shown) people.emplace_back(a.x, a.y);
+  for (const auto& p : truth) people.push_back(p);
+  const auto west = sensorColours(s, last, empty, ren, 0, t_last, Renderer::sensorColor(0), people);
+  const auto east = sensorColours(s, last, empty, ren, 1, t_last, Renderer::staleColor(), people);
+  std::printf("west: own colour at %d of %d; east: grey at %d of %d, west's colour at %d of %d\n", west.own, west.n,
+              east.own, east.n, east.other, east.n_alone);
+  ASSERT_GT(west.n, 40);
+  EXPECT_GT(west.own, 0.8 * west.n);
+  ASSERT_GT(east.n, 40);
+  EXPECT_GT(east.own, 0.8 * east.n) << "room_east is not grey";
+  const auto east_colour = sensorColours(s, last, empty, ren, 1, t_last, Renderer::sensorColor(1), people);
+  EXPECT_LT(east_colour.own, 0.05 * east_colour.n) << "room_east still in its colour";
+}
+
+TEST(LiveViewTest, BadUrlAndFlagsAreOneLineErrors) {
+  const std::string dir = testing::makeTempDir("live_errors");
+  std::ofstream(dir + "/site.yaml") << "sensors:\n  - name: a\n    pose: {x: 0, y: 0, yaw_deg: 0}\n";
+  const std::string app = testing::binDir() + "/laflector-view --site " + dir + "/site.yaml --snapshot " + dir + "/x.png ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--live --lcm-url bogus://x", "cannot open LCM URL 'bogus://x'"},
+      {"--live --live-tracker maybe", "--live-tracker must be auto, always or never"},
+      {"--live --input x.bag", "either --input"},
+      {"--live --bounds 1 1 0 0", "--bounds needs"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const auto r = testing::runCommand(app + flags, 30);
+    EXPECT_EQ(r.exit_code, 1) << flags;
+    EXPECT_NE(r.output.find("laflector-view: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << flags << ": " << r.output;
+  }
+  EXPECT_FALSE(std::ifstream(dir + "/x.png").good());
+}
+
+TEST(LogViewTest, WindowSeeksWithTheArrowKey) {
+  if (testing::runCommand("command -v xvfb-run && command -v xwd && command -v xdotool").exit_code != 0)
+    GTEST_SKIP() << "xvfb-run, xwd (x11-apps) or xdotool missing";
+  const Scene s = makeScene("log_window");
+  const std::string rec_path = s.dir + "/sim/scans.lcmlog";
+  // Log mode, time nearly frozen at 1 s (--speed 0.0001); the right arrow
+  // seeks 5 s: the window then shows the frame of 6 s.
+  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path << " --input "
+                                   << rec_path << " --window --start 1 --speed 0.0001 --exit-after-frames 60 > "
+                                   << s.dir << "/view.out 2>&1 &\nsleep 3\nxdotool mousemove 640 360 key Right\n"
+                                   << "sleep 1.5\nxwd -root -silent > " << s.dir << "/screen.xwd\nwait\n";
+  const auto r = testing::runCommand("xvfb-run -a -s '-screen 0 1920x1080x24' bash " + s.dir + "/run.sh", 90);
+  ASSERT_EQ(r.exit_code, 0) << r.output << testing::readFile(s.dir + "/view.out");
+  const cv::Mat screen = readXwd(s.dir + "/screen.xwd");
+  ASSERT_FALSE(screen.empty()) << "no X screenshot";
+  cv::Mat grey, mask;
+  cv::cvtColor(screen, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, mask, 8, 255, cv::THRESH_BINARY);
+  const cv::Rect win = cv::boundingRect(mask);
+  ASSERT_EQ(win.size(), cv::Size(1280, 720));
+  ViewOptions o;
+  o.progress = false;
+  const Recording rec = loadRecording(s.site, rec_path, nullptr, o);
+  Renderer ren(s.site, rec, o);
+  // Above the key line at the bottom, the screen is the frame of 6 s, not of 1 s.
+  const cv::Rect top(0, 0, 1280, 680);
+  const auto meanDiff = [&](double t) {
+    cv::Mat diff;
+    cv::absdiff(screen(win)(top), ren.render(rec.t_begin_s + t)(top), diff);
+    const cv::Scalar m = cv::mean(diff);
+    return m[0] + m[1] + m[2];
+  };
+  const double at6 = meanDiff(6.0), at1 = meanDiff(1.0);
+  std::printf("mean difference to the frame of 6 s: %.3f, of 1 s: %.3f\n", at6, at1);
+  EXPECT_LT(at6, 1.0);
+  EXPECT_GT(at1, 3 * at6 + 0.5);
+  int checked = 0;
+  for (const auto& a : tracksAt(rec.tracks, rec.t_begin_s + 6.0, o)) {
+    EXPECT_GT(colorNear(screen, ren.toPixel(a.p) + win.tl(), plot::trackColor(a.id), 4, 30), 30) << "track " << a.id;
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
 }
 
 }  // namespace
