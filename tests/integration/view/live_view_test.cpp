@@ -183,6 +183,36 @@ const std::vector<double> kBounds{-1, -1, 9, 7};
 std::string boundsFlag() { return " --bounds -1 -1 9 7"; }
 plot::Bounds bounds() { return plot::Bounds{kBounds[0], kBounds[2], kBounds[1], kBounds[3], true}; }
 
+/// Runs `laflector-view --live FLAGS` (on the scene's site, a unique udpm
+/// URL, the fixed bounds, --snapshot last.png --save-tracks recv.csv) while
+/// lcm-logplayer plays the scene from 1 s in; returns the view's output.
+std::string runLive(const Scene& s, const std::string& flags, int* exit_code) {
+  const std::string url = udpmUrl();
+  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
+                                   << " --live --lcm-url '" << url << "'" << boundsFlag() << " --snapshot " << s.dir
+                                   << "/last.png --save-tracks " << s.dir << "/recv.csv " << flags << " > " << s.dir
+                                   << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '" << url << "' " << s.play_log
+                                   << " > /dev/null\nwait %1\n";
+  const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
+  *exit_code = r.exit_code;
+  return r.output + testing::readFile(s.dir + "/view.out");
+}
+
+/// Every track position within `window_s` of t_s: where people may be drawn
+/// in a frame of about that time (the frame's scans may be a little newer
+/// than its tracks).
+std::vector<Eigen::Vector2d> peopleAround(const std::map<int64_t, std::vector<SentTrack>>& history, double t_s,
+                                          double window_s = 0.5) {
+  std::vector<Eigen::Vector2d> out;
+  for (auto it = history.lower_bound(static_cast<int64_t>((t_s - window_s) * 1e6));
+       it != history.end() && it->first <= static_cast<int64_t>((t_s + window_s) * 1e6); ++it)
+    for (const auto& a : it->second) out.emplace_back(a.x, a.y);
+  return out;
+}
+
+/// The frame of nothing but the site (what colours the site drawing has).
+cv::Mat emptyFrame(Renderer& ren) { return ren.draw(Frame{}); }
+
 /// Checks that every track of `tracks` is a disc of its colour at its pixel
 /// (+ `offset`, the window's place on a screen), and that a metre beside it
 /// the frame holds no more of that colour than the empty background does.
@@ -265,18 +295,11 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
   ASSERT_GT(s.tracks.size(), 100u);
   ASSERT_GT(s.scans.size(), 150u);
   ASSERT_EQ(s.site.sensors.size(), 2u);
-  const std::string url = udpmUrl();
   // The view listens 6 s; the player starts 1 s in and plays 8 s: the last
   // frame is drawn while data still flow.
-  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
-                                   << " --live --lcm-url '" << url << "' --live-tracker never --duration 6"
-                                   << boundsFlag() << " --render " << s.dir << "/live.avi --snapshot " << s.dir
-                                   << "/last.png --save-tracks " << s.dir << "/recv.csv > " << s.dir
-                                   << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '" << url << "' " << s.play_log
-                                   << " > /dev/null\nwait %1\n";
-  const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
-  const std::string out = testing::readFile(s.dir + "/view.out");
-  ASSERT_EQ(r.exit_code, 0) << r.output << out;
+  int rc = -1;
+  const std::string out = runLive(s, "--live-tracker never --duration 6 --render " + s.dir + "/live.avi", &rc);
+  ASSERT_EQ(rc, 0) << out;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"((\d+) frames, (\d+) scans, (\d+) TRACKS, (\d+) messages \(TRACKS\))")))
       << out;
@@ -319,17 +342,14 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
   ViewOptions o;
   o.progress = false;
   Renderer ren(s.site, bounds(), o);
-  Frame none;
-  none.sensor_state.assign(s.site.sensors.size(), "");
-  const cv::Mat empty = ren.draw(none);
+  const cv::Mat empty = emptyFrame(ren);
   const auto* shown = sentAt(s, t_last);
   ASSERT_NE(shown, nullptr);
   ASSERT_GE(shown->size(), 1u);
   EXPECT_EQ(checkTracks(last, {0, 0}, *shown, ren, empty, s.tracks, t_last), static_cast<int>(shown->size()));
 
   // Returns of each sensor in that sensor's colour.
-  std::vector<Eigen::Vector2d> people;
-  for (const auto& a : *shown) people.emplace_back(a.x, a.y);
+  const auto people = peopleAround(s.tracks, t_last);
   for (std::size_t k = 0; k < 2; ++k) {
     const auto c = sensorColours(s, last, empty, ren, k, t_last, Renderer::sensorColor(static_cast<int>(k)), people);
     const std::string name = s.site.sensors[k].name;
@@ -405,8 +425,7 @@ TEST(LiveViewTest, WindowUnderXvfbFreezesOnPauseWhileMessagesArrive) {
   EXPECT_LT(mean[0] + mean[1] + mean[2], 6.0) << "the window does not show the paused frame (MJPG-decoded)";
   ViewOptions o;
   Renderer ren(s.site, bounds(), o);
-  Frame none;
-  const cv::Mat empty = ren.draw(none);
+  const cv::Mat empty = emptyFrame(ren);
   const auto* shown = sentAt(s, t_paused);
   ASSERT_NE(shown, nullptr) << t_paused;
   ASSERT_GE(shown->size(), 1u);
@@ -423,17 +442,11 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   so.silent_sensor = 1;
   so.silent_after_s = 5.0;
   const Scene s = makeScene("live_auto", so);
-  const std::string url = udpmUrl();
   // The view listens 8.5 s from 1 s before the stream: its last frame is
   // 2.5 s after room_east's last scan (STALE after 1 s).
-  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
-                                   << " --live --lcm-url '" << url << "' --duration 8.5" << boundsFlag()
-                                   << " --snapshot " << s.dir << "/last.png --save-tracks " << s.dir
-                                   << "/recv.csv > " << s.dir << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '"
-                                   << url << "' " << s.play_log << " > /dev/null\nwait %1\n";
-  const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
-  const std::string out = testing::readFile(s.dir + "/view.out");
-  ASSERT_EQ(r.exit_code, 0) << r.output << out;
+  int rc = -1;
+  const std::string out = runLive(s, "--duration 8.5", &rc);
+  ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find(" 0 TRACKS, "), std::string::npos) << out;
   EXPECT_NE(out.find("(viewer's tracker)"), std::string::npos) << out;
 
@@ -474,11 +487,9 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   ASSERT_FALSE(last.empty());
   ViewOptions o;
   Renderer ren(s.site, bounds(), o);
-  Frame none;
-  const cv::Mat empty = ren.draw(none);
+  const cv::Mat empty = emptyFrame(ren);
   EXPECT_EQ(checkTracks(last, {0, 0}, shown, ren, empty, drawn, t_last), static_cast<int>(shown.size()));
-  std::vector<Eigen::Vector2d> people;
-  for (const auto& a : shown) people.emplace_back(a.x, a.y);
+  auto people = peopleAround(drawn, t_last);
   for (const auto& p : truth) people.push_back(p);
   const auto west = sensorColours(s, last, empty, ren, 0, t_last, Renderer::sensorColor(0), people);
   const auto east = sensorColours(s, last, empty, ren, 1, t_last, Renderer::staleColor(), people);
@@ -497,15 +508,9 @@ TEST(LiveViewTest, ASensorWhoseStatusSaysErrorIsDrawnGrey) {
   SceneOptions so;
   so.error_sensor = 1;
   const Scene s = makeScene("live_status", so);
-  const std::string url = udpmUrl();
-  std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
-                                   << " --live --lcm-url '" << url << "' --live-tracker never --duration 5"
-                                   << boundsFlag() << " --snapshot " << s.dir << "/last.png --save-tracks " << s.dir
-                                   << "/recv.csv > " << s.dir << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '"
-                                   << url << "' " << s.play_log << " > /dev/null\nwait %1\n";
-  const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
-  const std::string out = testing::readFile(s.dir + "/view.out");
-  ASSERT_EQ(r.exit_code, 0) << r.output << out;
+  int rc = -1;
+  const std::string out = runLive(s, "--live-tracker never --duration 5", &rc);
+  ASSERT_EQ(rc, 0) << out;
   const auto rows = readRows(s.dir + "/recv.csv");
   ASSERT_GT(rows.size(), 20u) << out;
   const double t_last = rows.back().t;
@@ -515,11 +520,9 @@ TEST(LiveViewTest, ASensorWhoseStatusSaysErrorIsDrawnGrey) {
   ASSERT_FALSE(last.empty());
   ViewOptions o;
   Renderer ren(s.site, bounds(), o);
-  Frame none;
-  const cv::Mat empty = ren.draw(none);
+  const cv::Mat empty = emptyFrame(ren);
   EXPECT_EQ(checkTracks(last, {0, 0}, *shown, ren, empty, s.tracks, t_last), static_cast<int>(shown->size()));
-  std::vector<Eigen::Vector2d> people;
-  for (const auto& a : *shown) people.emplace_back(a.x, a.y);
+  const auto people = peopleAround(s.tracks, t_last);
   const auto west = sensorColours(s, last, empty, ren, 0, t_last, Renderer::sensorColor(0), people);
   const auto east = sensorColours(s, last, empty, ren, 1, t_last, Renderer::staleColor(), people);
   std::printf("west: own colour at %d of %d; east (ERROR): grey at %d of %d\n", west.own, west.n, east.own, east.n);
