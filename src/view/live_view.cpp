@@ -142,7 +142,7 @@ std::string stateName(int state) {
     case laflector_lcm::sensor_status_t::STATE_STALE: return "STALE";
     case laflector_lcm::sensor_status_t::STATE_ERROR: return "ERROR";
     case laflector_lcm::sensor_status_t::STATE_ENDED: return "ENDED";
-    case 5: return "BUMPED";  // STATE_BUMPED (moved since calibration; the tracker leaves it out)
+    case laflector_lcm::sensor_status_t::STATE_BUMPED: return "BUMPED";  // the tracker leaves it out
     default: return "state " + std::to_string(state);
   }
 }
