@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-bump-check", [&](int64_t) { o.bump_check = false; }, "do not check sensors for bumps");
   app.add_option("--model", o.model, "motion model: kalman (default) or particle");
   app.add_option("--reorder-window", o.reorder_window_s, "reorder window [s] (offline 0.5, live 0.1)");
-  app.add_option("--warmup", o.warmup_s, "offline: learn backgrounds from this much of the start first [s]");
+  app.add_option("--warmup", o.warmup_s, "offline: learn backgrounds from this much of the start first [s] (default: all; 0 = off)");
   app.add_flag("--csv-coasting", o.include_coasting, "CSV: coasting tracks too");
   app.add_flag("--live", live, "live: subscribe SCAN_/DETECTIONS_ of the site's sensors, publish TRACKS");
   app.add_option("--lcm-url", l.lcm_url, "live: LCM URL");

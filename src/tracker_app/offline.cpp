@@ -80,6 +80,8 @@ void staticStructureCheck(const TrackerPipeline& pipe, const std::vector<Confirm
     if (d > r.max_on_static_s) {
       r.max_on_static_s = d;
       r.max_on_static_track = row.id;
+      r.max_on_static_from_s = nsToSeconds(it->second.first);
+      r.max_on_static_at_m = row.p;
     }
   }
 }
@@ -162,7 +164,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     while (source->next(scan)) {
       if (first) t0 = scan.stamp_ns;
       first = false;
-      if (scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
+      if (std::isfinite(o.warmup_s) && scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
       const int s = sensorOf(scan);
       if (s >= 0) pipe.warmUp(s, scan);
     }
@@ -258,11 +260,14 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"duration_s\": " << r.duration_s << ",\n"
     << "  \"scans_per_s\": " << (r.wall_s > 0 ? r.scans / r.wall_s : 0.0) << ",\n"
     << "  \"max_on_static_s\": " << r.max_on_static_s << ",\n"
+    << "  \"max_on_static_track\": " << r.max_on_static_track << ",\n"
+    << "  \"max_on_static_from_s\": " << r.max_on_static_from_s << ",\n"
+    << "  \"max_on_static_at_m\": [" << r.max_on_static_at_m.x() << ", " << r.max_on_static_at_m.y() << "],\n"
     << "  \"input\": \"" << jsonEscape(o.input) << "\",\n"
     << "  \"site\": \"" << jsonEscape(o.site_path) << "\",\n"
     << "  \"model\": \"" << tracking::motionModelName(p.tracker.motion.model) << "\",\n"
     << "  \"reorder_window_s\": " << p.reorder_window_s << ",\n"
-    << "  \"warmup_s\": " << o.warmup_s << ",\n"
+    << "  \"warmup_s\": " << (std::isfinite(o.warmup_s) ? std::to_string(o.warmup_s) : std::string("\"all\"")) << ",\n"
     << "  \"options\": \"" << jsonEscape(o.options_path.empty() ? "built-in defaults" : o.options_path) << "\",\n"
     << "  \"skips\": \"" << jsonEscape(r.skips) << "\",\n"
     << "  \"sensors\": [";

@@ -4,6 +4,7 @@
 /// (except wall_s in the summary).
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,9 +32,12 @@ struct OfflineOptions {
   std::string model;              ///< --model kalman|particle (overrides the options file)
   double reorder_window_s = 0.5;  ///< --reorder-window [s]
   /// --warmup: the backgrounds are first learnt from this much of the
-  /// recording's start, then tracking starts from its beginning, so people
-  /// present from the first scan are tracked at once (0 = off) [s].
-  double warmup_s = 30.0;
+  /// recording's start (default: all of it), then tracking starts from its
+  /// beginning, so people present from the first scan are tracked at once:
+  /// a person who stands still from the first scan and walks off later
+  /// reveals the surface behind them, and that farther surface is the
+  /// background the tracking pass starts from (0 = off) [s].
+  double warmup_s = std::numeric_limits<double>::infinity();
   bool include_coasting = false;  ///< --csv-coasting: coasting tracks in the CSV too
   bool header_clock = true;       ///< false: --record-clock (bag record time)
   bool progress = true;
@@ -66,7 +70,9 @@ struct OfflineResult {
   /// static_margin_m of a learnt background surface along a sensor's beam,
   /// judged with the backgrounds learnt by the end of the run) [s].
   double max_on_static_s = 0;
-  int64_t max_on_static_track = -1;
+  int64_t max_on_static_track = -1;      ///< its id (-1: none)
+  double max_on_static_from_s = 0;       ///< when that stay started (stamp clock) [s]
+  Eigen::Vector2d max_on_static_at_m{0, 0};  ///< where it ended (site frame) [m]
   std::vector<SensorSummary> sensors;
   std::vector<calibration::BumpEvent> bump_events;
   std::string skips;           ///< skip summary

@@ -14,14 +14,14 @@ void print(const std::string& name, const ScenarioScore& s) {
             << s.report.mot.id_switches << " tracks " << s.result.unique_tracks << "\n";
 }
 
-// Targets of issue 5: MOTA >= 0.95 and IDF1 >= 0.90. Not reached yet (see
-// README "Tracking"): these assert the level reached so that it cannot
-// silently regress.
+// Targets of issue 5: MOTA >= 0.95 (met) and IDF1 >= 0.90 (not reached yet,
+// see README "Tracking": asserted at the level reached so that it cannot
+// silently regress).
 TEST(MoreScenarios, Multi) {
   const ScenarioScore s = scoreScenario("multi", 1);
   print("multi", s);
-  EXPECT_GE(s.report.mot.mota, 0.85);
-  EXPECT_GE(s.report.identity.idf1, 0.75);
+  EXPECT_GE(s.report.mot.mota, 0.95);
+  EXPECT_GE(s.report.identity.idf1, 0.85);
 }
 
 TEST(MoreScenarios, CrowdMotaAtLeast90) {
@@ -37,19 +37,24 @@ TEST(MoreScenarios, FaultsTracksContinueOnTheRemainingSensor) {
   EXPECT_TRUE(s.report.criteria.positioning_pass) << "no gap > 1 s while one sensor is down";
 }
 
-// Standing: every person tracked once stays tracked while standing (a person
-// standing still from the very first scan is background to the detector).
-TEST(MoreScenarios, StandingPeopleOnceTrackedAreNotLost) {
+// Standing: no standing person lost, including one who stands still from
+// the very first scan (the warm-up pass over the whole recording learns the
+// wall behind them once they walk off).
+TEST(MoreScenarios, StandingPeopleAreNeverLost) {
   const ScenarioScore s = scoreScenario("standing", 3, 0.0, "", true);
   print("standing", s);
-  // Run 3: person 1 walks in and stands ~170 s, person 3 walks throughout,
-  // person 2 stands from the first scan (background to the detector until it
-  // walks off at ~210 s). 1 and 3 must never be lost for more than 1 s.
-  int never_lost = 0;
-  for (const auto& p : s.report.criteria.persons)
-    if (p.longest_gap_s <= 1.0 && p.dominant_fraction >= 0.95) ++never_lost;
-  EXPECT_GE(never_lost, 2);
-  EXPECT_LE(s.report.mot.id_switches, 2);
+  // Run 3: person 1 walks in and stands ~170 s, person 2 stands from the
+  // first scan until ~200 s, person 3 walks throughout.
+  int standing_checked = 0;
+  const auto& ids = s.report.seq.person_ids;
+  for (std::size_t k = 0; k < ids.size() && k < s.report.criteria.persons.size(); ++k) {
+    if (ids[k] != "1" && ids[k] != "2") continue;
+    ++standing_checked;
+    EXPECT_LE(s.report.criteria.persons[k].longest_gap_s, 1.0) << "person " << ids[k];
+    EXPECT_GE(s.report.criteria.persons[k].dominant_fraction, 0.95) << "person " << ids[k];
+  }
+  EXPECT_EQ(standing_checked, 2);
+  EXPECT_GE(s.report.mot.mota, 0.95);
 }
 
 }  // namespace
