@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/error.h"
 #include "sim/rng.h"
@@ -74,24 +75,76 @@ Vector2d randomFreePoint(Rng& r, const World& w, const Box2& box, double margin)
   return p;
 }
 
+/// People keep at least this far apart, centre to centre (two torsos of
+/// half-width up to 0.26 m side by side, plus a little room) [m].
+constexpr double kPersonSpacingM = 0.6;
+
+/// True when walking from `from` (at t0) to `to` at `speed`, then standing
+/// there for `stay_s`, keeps kPersonSpacingM from everyone in `others`.
+bool clearOfPeople(const std::vector<Person>& others, const Vector2d& from, const Vector2d& to, double t0,
+                   double speed, double stay_s) {
+  if (others.empty()) return true;
+  const double walk_s = (to - from).norm() / speed;
+  for (const Person& q : others) {
+    double closest = std::numeric_limits<double>::infinity();  // so far: moving apart is allowed
+    for (double dt = 0.0; dt <= walk_s + stay_s + 1e-9; dt += 0.1) {
+      const Vector2d at = dt < walk_s ? Vector2d(from + (to - from) * (dt / walk_s)) : to;
+      const BodyParts b = q.at(t0 + dt);
+      if (!b.present) continue;
+      const double d = (b.center - at).norm();
+      if (d < kPersonSpacingM && d < closest - 1e-3) return false;
+      closest = std::min(closest, d);
+    }
+  }
+  return true;
+}
+
+/// A random free point of `box` at least kPersonSpacingM from everyone in
+/// `others` at time t (the last draw if none is found).
+Vector2d freeStart(Rng& r, const World& w, const Box2& box, double margin, const std::vector<Person>& others,
+                   double t) {
+  Vector2d p = randomFreePoint(r, w, box, margin);
+  for (int i = 0; i < 100 && !clearOfPeople(others, p, p, t, 1.0, 0.0); ++i) p = randomFreePoint(r, w, box, margin);
+  return p;
+}
+
 /// Walks between random free points of `box` until t_end, standing for
-/// [stop_min, stop_max] s with probability stop_p at each way-point.
+/// [stop_min, stop_max] s with probability stop_p at each way-point. Walks
+/// and stops that would pass through one of `others` (people planned
+/// before) are not taken: real people do not walk through each other.
 void randomWalk(PathBuilder& b, Rng& r, const World& w, const Box2& box, double t_end, double stop_p,
-                double stop_min, double stop_max, double margin = 0.45) {
+                double stop_min, double stop_max, double margin = 0.45, const std::vector<Person>& others = {}) {
   int guard = 0;
   while (b.time() < t_end && guard++ < 1000) {
     Vector2d next = b.position();
     bool found = false;
-    for (int i = 0; i < 100 && !found; ++i) {
-      next = randomFreePoint(r, w, box, margin);
-      found = (next - b.position()).norm() > 1.5 && segmentClear(w, b.position(), next, margin);
-    }
-    if (!found) {
-      b.stand(1.0);
+    if (others.empty()) {  // the draws of the scenarios planned before people avoided each other
+      for (int i = 0; i < 100 && !found; ++i) {
+        next = randomFreePoint(r, w, box, margin);
+        found = (next - b.position()).norm() > 1.5 && segmentClear(w, b.position(), next, margin);
+      }
+      if (!found) {
+        b.stand(1.0);
+        continue;
+      }
+      b.walkTo(next, walkSpeed(r));
+      if (r.bernoulli(stop_p)) b.stand(r.uniform(stop_min, stop_max));
       continue;
     }
-    b.walkTo(next, walkSpeed(r));
-    if (r.bernoulli(stop_p)) b.stand(r.uniform(stop_min, stop_max));
+    const double v = walkSpeed(r);
+    const double stop = r.bernoulli(stop_p) ? r.uniform(stop_min, stop_max) : 0.0;
+    for (int i = 0; i < 200 && !found; ++i) {
+      next = randomFreePoint(r, w, box, margin);
+      // After 100 draws a short step aside will do (someone is in the way).
+      found = (next - b.position()).norm() > (i < 100 ? 1.5 : 0.5) && segmentClear(w, b.position(), next, margin) &&
+              clearOfPeople(others, b.position(), next, b.time(), v, i < 100 ? stop : 0.0);
+    }
+    if (!found) {
+      b.stand(0.5);
+      continue;
+    }
+    b.walkTo(next, v);
+    if (stop > 0.0) b.stand(stop);
   }
 }
 
@@ -252,7 +305,7 @@ void makeMulti(Scenario& sc, Rng& r) {
     Person p = makePerson(2, r);
     PathBuilder b(w.seats.at(2), 0.0, -0.5 * geometry::kPi);
     b.sit(r.uniform(20.0, 30.0)).stand(1.0).walkTo({4.2, 6.9}, 0.7);
-    randomWalk(b, r, w, room, sc.duration_s, 0.3, 2.0, 5.0);
+    randomWalk(b, r, w, room, sc.duration_s, 0.3, 2.0, 5.0, 0.45, sc.people);
     p.phases = b.build();
     sc.people.push_back(p);
   }
@@ -261,7 +314,7 @@ void makeMulti(Scenario& sc, Rng& r) {
     Person p = makePerson(3, r);
     PathBuilder b({r.uniform(6.5, 8.5), 6.6}, 0.0, 0.5 * geometry::kPi);
     b.stand(r.uniform(25.0, 35.0));
-    randomWalk(b, r, w, room, sc.duration_s, 0.3, 2.0, 5.0);
+    randomWalk(b, r, w, room, sc.duration_s, 0.3, 2.0, 5.0, 0.45, sc.people);
     p.phases = b.build();
     sc.people.push_back(p);
   }
@@ -270,18 +323,24 @@ void makeMulti(Scenario& sc, Rng& r) {
     Person p = makePerson(4, r);
     PathBuilder b(outside(door), r.uniform(8.0, 12.0));
     b.walkTo(inside(door), walkSpeed(r));
-    randomWalk(b, r, w, room, r.uniform(40.0, 48.0), 0.3, 2.0, 4.0);
-    // Back to the door over clear ground.
-    if (!segmentClear(w, b.position(), inside(door), 0.4)) b.walkTo({5.5, 4.0 + (b.position().y() > 4 ? 1 : -1)}, 1.0);
-    b.walkTo({1.0, 4.0}, walkSpeed(r)).walkTo(inside(door), walkSpeed(r)).walkTo(outside(door), walkSpeed(r));
+    randomWalk(b, r, w, room, r.uniform(40.0, 48.0), 0.3, 2.0, 4.0, 0.45, sc.people);
+    // Back to the door over clear ground, waiting for whoever is in the way.
+    auto walkOn = [&](const Vector2d& to, double v) {
+      for (int i = 0; i < 20 && !clearOfPeople(sc.people, b.position(), to, b.time(), v, 0.0); ++i) b.stand(0.5);
+      b.walkTo(to, v);
+    };
+    if (!segmentClear(w, b.position(), inside(door), 0.4)) walkOn({5.5, 4.0 + (b.position().y() > 4 ? 1 : -1)}, 1.0);
+    walkOn({1.0, 4.0}, walkSpeed(r));
+    walkOn(inside(door), walkSpeed(r));
+    b.walkTo(outside(door), walkSpeed(r));
     p.phases = b.build();
     sc.people.push_back(p);
   }
   // 5, 6: walk about with stops.
   for (int id = 5; id <= 6; ++id) {
     Person p = makePerson(id, r);
-    PathBuilder b(randomFreePoint(r, w, room, 0.6), 0.0);
-    randomWalk(b, r, w, room, sc.duration_s, 0.4, 1.0, 6.0);
+    PathBuilder b(freeStart(r, w, room, 0.6, sc.people, 0.0), 0.0);
+    randomWalk(b, r, w, room, sc.duration_s, 0.4, 1.0, 6.0, 0.45, sc.people);
     p.phases = b.build();
     sc.people.push_back(p);
   }
@@ -395,14 +454,14 @@ void makeStanding(Scenario& sc, Rng& r) {
     Person p = makePerson(2, r);
     PathBuilder b({r.uniform(5.5, 6.5), r.uniform(1.5, 2.2)}, 0.0, geometry::kPi);
     b.stand(r.uniform(190.0, 210.0));
-    randomWalk(b, r, sc.world, kRoomBox, sc.duration_s, 0.3, 2.0, 5.0);
+    randomWalk(b, r, sc.world, kRoomBox, sc.duration_s, 0.3, 2.0, 5.0, 0.45, sc.people);
     p.phases = b.build();
     sc.people.push_back(p);
   }
   {
     Person p = makePerson(3, r);
-    PathBuilder b(randomFreePoint(r, sc.world, kRoomBox, 0.6), 0.0);
-    randomWalk(b, r, sc.world, kRoomBox, sc.duration_s, 0.3, 2.0, 8.0);
+    PathBuilder b(freeStart(r, sc.world, kRoomBox, 0.6, sc.people, 0.0), 0.0);
+    randomWalk(b, r, sc.world, kRoomBox, sc.duration_s, 0.3, 2.0, 8.0, 0.45, sc.people);
     p.phases = b.build();
     sc.people.push_back(p);
   }
@@ -424,8 +483,8 @@ void makeFaults(Scenario& sc, Rng& r) {
   b.faults.push_back({Fault::Kind::kTruncate, 25.0, 35.0, 0.0, 0.1});
   for (int id = 1; id <= 2; ++id) {
     Person p = makePerson(id, r);
-    PathBuilder pb(randomFreePoint(r, sc.world, kRoomBox, 0.6), 0.0);
-    randomWalk(pb, r, sc.world, kRoomBox, sc.duration_s, 0.3, 1.0, 3.0);
+    PathBuilder pb(freeStart(r, sc.world, kRoomBox, 0.6, sc.people, 0.0), 0.0);
+    randomWalk(pb, r, sc.world, kRoomBox, sc.duration_s, 0.3, 1.0, 3.0, 0.45, sc.people);
     p.phases = pb.build();
     sc.people.push_back(p);
   }

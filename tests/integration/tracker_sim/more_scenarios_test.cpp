@@ -14,14 +14,13 @@ void print(const std::string& name, const ScenarioScore& s) {
             << s.report.mot.id_switches << " tracks " << s.result.unique_tracks << "\n";
 }
 
-// Targets of issue 5: MOTA >= 0.95 (met) and IDF1 >= 0.90 (not reached yet,
-// see README "Tracking": asserted at the level reached so that it cannot
-// silently regress).
+// Targets of issue 5: MOTA >= 0.95 and IDF1 >= 0.90 (all five runs: MOTA
+// 0.986-0.991, IDF1 0.971-0.973; README "Tracking").
 TEST(MoreScenarios, Multi) {
   const ScenarioScore s = scoreScenario("multi", 1);
   print("multi", s);
   EXPECT_GE(s.report.mot.mota, 0.95);
-  EXPECT_GE(s.report.identity.idf1, 0.85);
+  EXPECT_GE(s.report.identity.idf1, 0.90);
 }
 
 TEST(MoreScenarios, CrowdMotaAtLeast90) {

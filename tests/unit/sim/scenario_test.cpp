@@ -237,6 +237,35 @@ TEST(Scenario, CrowdPeopleStandingStillKeepApart) {
   EXPECT_EQ(early, 8);
 }
 
+// Real people do not walk through each other: the random walks of multi,
+// standing and faults keep people apart (before, centres came within 2 cm).
+TEST(Scenario, PeopleDoNotWalkThroughEachOther) {
+  for (const char* name : {"multi", "standing", "faults"}) {
+    for (int run = 1; run <= 5; ++run) {
+      SCOPED_TRACE(std::string(name) + " run " + std::to_string(run));
+      const Scenario sc = makeScenario(name, run);
+      double closest = 1e9;
+      int64_t close_samples = 0, samples = 0;
+      for (double t = 0.0; t < sc.duration_s; t += 0.1) {
+        std::vector<Eigen::Vector2d> at;
+        for (const Person& p : sc.people) {
+          const BodyParts b = p.at(t);
+          if (b.present && !b.sitting) at.push_back(b.center);
+        }
+        for (std::size_t i = 0; i < at.size(); ++i)
+          for (std::size_t j = i + 1; j < at.size(); ++j) {
+            const double d = (at[i] - at[j]).norm();
+            closest = std::min(closest, d);
+            ++samples;
+            close_samples += d < 0.45 ? 1 : 0;
+          }
+      }
+      EXPECT_GE(closest, 0.2);
+      EXPECT_LT(static_cast<double>(close_samples), 0.002 * static_cast<double>(samples));
+    }
+  }
+}
+
 TEST(Scenario, LeadInIsAnEmptySceneBeforeTheScenario) {
   const Scenario sc = makeScenario("faults", 1);
   SimOptions plain;
