@@ -169,9 +169,10 @@ TEST(ReportOnSimulatedGroundTruth, CrowdDoorCountsAreTheScenarios) {
 TEST(ReportOnSimulatedGroundTruth, MultiRoomWithSittingAndDoor) { checkScenario("multi", 1); }
 
 TEST(ReportOnSimulatedGroundTruth, StandingPeopleDwellLong) {
-  // Run 5: in runs 1-4 someone stands still right on the edge of the
-  // 'centre' zone, and their sway (1.5 cm, in the ground truth but not in
-  // the phase-based reference above) adds or removes one visit.
+  // Run 5: in runs 1-4 one visit of the 'centre' zone sits on a sampling
+  // boundary of the phase-based reference above: someone stands on the zone
+  // edge (runs 1, 2, 4: their 1.5 cm sway is in the ground truth, not in the
+  // reference) or is out for just the 1 s exit grace (run 3).
   checkScenario("standing", 5);
 }
 
