@@ -401,7 +401,7 @@ RenderResult runLiveView(const RenderJob& job) {
   // Ctrl-C ends a live run like --duration does (the video is closed properly).
   g_interrupted = 0;
   const auto previous = std::signal(SIGINT, [](int) { g_interrupted = 1; });
-  const int64_t start_us = wallUtime();
+  int64_t start_us = wallUtime();
   const auto makeRenderer = [&] {
     plot::Bounds b;
     if (!job.bounds_m.empty()) {
@@ -424,14 +424,16 @@ RenderResult runLiveView(const RenderJob& job) {
   FrameSink out(job, vo, "space pause  t trails  w way-points  p points  q quit");
   Progress progress("live", job.duration_s > 0 ? static_cast<int64_t>(job.duration_s * 10) : 0,
                     vo.progress && !job.window);
+  // Listening (and the window is up): --duration counts from here.
+  std::fprintf(stderr, "laflector-view: listening on %s, %zu sensors\n",
+               job.lcm_url.empty() ? "the default LCM URL" : job.lcm_url.c_str(), site.sensors.size());
+  start_us = wallUtime();
   const int64_t frame_us = static_cast<int64_t>(1e6 / vo.fps);
   int64_t next_frame_us = start_us;
   bool paused = false;
   cv::Mat frozen;
   int64_t scans = 0;
   while (true) {
-    const int64_t now = wallUtime();
-    if ((job.duration_s > 0 && now - start_us >= static_cast<int64_t>(job.duration_s * 1e6)) || g_interrupted) break;
     // Receive until the next frame is due.
     sensors::Scan scan;
     while (wallUtime() < next_frame_us && source.next(scan)) {
@@ -486,18 +488,26 @@ RenderResult runLiveView(const RenderJob& job) {
       }
     }
     if (pipe) {
-      // Release what the reorder window holds once the input pauses.
-      if (source.received() == scans && pipe->pending() > 0) pipe->flush();
+      // Release what the reorder window holds once every sensor went quiet
+      // for a window (as laflector-tracker --live does); until then the
+      // window keeps scans of different sensors in stamp order.
+      if (pipe->pending() > 0 && last_scan_us >= 0 &&
+          wallUtime() - last_scan_us > static_cast<int64_t>(pipe->options().reorder_window_s * 1e6))
+        pipe->flush();
     }
     res.messages += source.received();
     res.scans = scans;
-    if (wallUtime() < next_frame_us) continue;
+    // The end (duration, Ctrl-C) draws one more frame first, so that the
+    // last frame (--snapshot) shows everything applied (--save-tracks).
+    const bool ending =
+        (job.duration_s > 0 && wallUtime() - start_us >= static_cast<int64_t>(job.duration_s * 1e6)) || g_interrupted;
+    if (!ending && wallUtime() < next_frame_us) continue;
     next_frame_us += frame_us;
     if (next_frame_us < wallUtime()) next_frame_us = wallUtime() + frame_us;  // drawing fell behind: skip
     if (!renderer) {
       bool all = true;
       for (const auto& s : state.sensors()) all &= s.has_scan;
-      if (!all && wallUtime() - start_us < static_cast<int64_t>(job.warmup_s * 1e6)) continue;
+      if (!all && !ending && wallUtime() - start_us < static_cast<int64_t>(job.warmup_s * 1e6)) continue;
       makeRenderer();
       for (std::size_t i = 0; i < state.sensors().size(); ++i)
         if (state.sensors()[i].has_scan)
@@ -519,7 +529,7 @@ RenderResult runLiveView(const RenderJob& job) {
     const ViewKey key = out.show(img);
     ++res.frames;
     progress.update((wallUtime() - start_us) / 100000);
-    if (key == ViewKey::kQuit || g_interrupted) break;
+    if (key == ViewKey::kQuit || ending) break;
     if (key == ViewKey::kPause) {
       paused = !paused;
       if (paused) {
@@ -535,7 +545,6 @@ RenderResult runLiveView(const RenderJob& job) {
     if (out.closed()) break;
   }
   std::signal(SIGINT, previous);
-  if (pipe) pipe->flush();
   progress.finish();
   out.finish();
   res.tracks_computed = !remote;

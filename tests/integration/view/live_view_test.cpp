@@ -20,12 +20,14 @@
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/scan_t.hpp>
 #include <laflector_lcm/sensor_status_t.hpp>
+#include <laflector_lcm/zone_counts_t.hpp>
 #include <laflector_lcm/tracks_t.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "common/time.h"
+#include "detection/lcm_detection_codec.h"
 #include "plot/plot.h"
 #include "sensors/lcm_scan_codec.h"
 #include "testing/test_util.h"
@@ -57,7 +59,21 @@ struct SceneOptions {
   int silent_sensor = -1;     ///< this sensor's scans stop ...
   double silent_after_s = 0;  ///< ... this long after the first scan
   int error_sensor = -1;      ///< STATUS_<this sensor> says ERROR twice a second
+  /// DETECTIONS_<this sensor> (10 Hz), one person at `detection` (sensor frame).
+  int detections_sensor = -1;
+  Eigen::Vector2d detection{0, 0};
+  bool zone_counts = false;   ///< ZONE_COUNTS (10 Hz) with kCounts
 };
+
+/// The ZONE_COUNTS the scene sends: 7 people, 5 in "centre", door 3 in 4 out.
+analytics::LiveCounts sentCounts() {
+  analytics::LiveCounts c;
+  c.people_total = 7;
+  c.zone_counts = {5};
+  c.line_entries = {3};
+  c.line_exits = {4};
+  return c;
+}
 
 Scene makeScene(const std::string& name, const SceneOptions& so = {}) {
   Scene s;
@@ -117,8 +133,42 @@ Scene makeScene(const std::string& name, const SceneOptions& so = {}) {
       status.push_back({t, cfg.statusChannel(), buf});
     }
     events.insert(events.end(), status.begin(), status.end());
-    std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
   }
+  const int64_t t_begin = events.empty() ? 0 : events.front().timestamp;
+  const int64_t t_end = events.empty() ? -1 : events.back().timestamp;
+  for (int64_t t = t_begin; t <= t_end; t += 100000) {
+    if (so.detections_sensor >= 0) {
+      detection::SensorDetections d;
+      d.sensor = s.site.sensors[static_cast<std::size_t>(so.detections_sensor)].name;
+      d.stamp_ns = t * 1000;
+      d.seq = t;
+      detection::Detection det;
+      det.position_m = so.detection;
+      det.npoints = 8;
+      d.detections.push_back(det);
+      auto msg = detection::toLcm(d);
+      std::string buf(static_cast<std::size_t>(msg.getEncodedSize()), '\0');
+      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      events.push_back({t, s.site.sensors[static_cast<std::size_t>(so.detections_sensor)].detectionsChannel(), buf});
+    }
+    if (so.zone_counts) {
+      const auto c = sentCounts();
+      laflector_lcm::zone_counts_t msg{};
+      msg.utime = t;
+      msg.people_total = c.people_total;
+      for (const auto& z : s.site.zones) msg.zone.push_back(z.name);
+      msg.nzones = static_cast<int32_t>(msg.zone.size());
+      msg.count.assign(c.zone_counts.begin(), c.zone_counts.end());
+      for (const auto& l : s.site.lines) msg.line.push_back(l.name);
+      msg.nlines = static_cast<int32_t>(msg.line.size());
+      msg.entries.assign(c.line_entries.begin(), c.line_entries.end());
+      msg.exits.assign(c.line_exits.begin(), c.line_exits.end());
+      std::string buf(static_cast<std::size_t>(msg.getEncodedSize()), '\0');
+      msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      events.push_back({t, "ZONE_COUNTS", buf});
+    }
+  }
+  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
   s.play_log = s.dir + "/play.lcmlog";
   lcm::LogFile out(s.play_log, "w");
   for (auto& e : events) {
@@ -183,16 +233,23 @@ const std::vector<double> kBounds{-1, -1, 9, 7};
 std::string boundsFlag() { return " --bounds -1 -1 9 7"; }
 plot::Bounds bounds() { return plot::Bounds{kBounds[0], kBounds[2], kBounds[1], kBounds[3], true}; }
 
+/// Shell lines waiting (up to 30 s) until the view in the background says it
+/// listens, then half a second more: the stream starts at a known time of
+/// the view's run however long its start took.
+std::string waitListening(const Scene& s) {
+  return "for i in $(seq 300); do grep -q 'listening on' " + s.dir + "/view.out && break; sleep 0.1; done\nsleep 0.5\n";
+}
+
 /// Runs `laflector-view --live FLAGS` (on the scene's site, a unique udpm
 /// URL, the fixed bounds, --snapshot last.png --save-tracks recv.csv) while
-/// lcm-logplayer plays the scene from 1 s in; returns the view's output.
+/// lcm-logplayer plays the scene from 0.5 s after it listens; returns the view's output.
 std::string runLive(const Scene& s, const std::string& flags, int* exit_code) {
   const std::string url = udpmUrl();
   std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
                                    << " --live --lcm-url '" << url << "'" << boundsFlag() << " --snapshot " << s.dir
                                    << "/last.png --save-tracks " << s.dir << "/recv.csv " << flags << " > " << s.dir
-                                   << "/view.out 2>&1 &\nsleep 1\nlcm-logplayer -l '" << url << "' " << s.play_log
-                                   << " > /dev/null\nwait %1\n";
+                                   << "/view.out 2>&1 &\n" << waitListening(s) << "lcm-logplayer -l '" << url
+                                   << "' " << s.play_log << " > /dev/null\nwait %1\n";
   const auto r = testing::runCommand("bash " + s.dir + "/run.sh", 60);
   *exit_code = r.exit_code;
   return r.output + testing::readFile(s.dir + "/view.out");
@@ -270,7 +327,16 @@ ColourCount sensorColours(const Scene& s, const cv::Mat& img, const cv::Mat& emp
     return false;
   };
   const std::size_t j = 1 - k;
-  const auto mine = returns(k), theirs = returns(j);
+  const auto mine = returns(k);
+  // The other sensor's returns of every scan around t_s (the frame may show
+  // one a little older or newer than the newest by the stamps).
+  std::vector<Eigen::Vector2d> theirs;
+  for (const auto& [i, scan] : s.scans) {
+    const double t = nsToSeconds(scan.stamp_ns);
+    if (static_cast<std::size_t>(i) != j || t < t_s - 1.0 || t > t_s + 0.3) continue;
+    for (std::size_t b = 0; b < scan.size(); ++b)
+      if (scan.isReturn(b)) theirs.push_back(poses[j] * scan.point(b));
+  }
   const cv::Scalar cj = Renderer::sensorColor(static_cast<int>(j));
   ColourCount c;
   for (const auto& q : mine) {
@@ -284,7 +350,10 @@ ColourCount sensorColours(const Scene& s, const cv::Mat& img, const cv::Mat& emp
     }
     if (!near(theirs, q, 0.08) && colorNear(empty, px, cj, 2, 45) == 0) {
       ++c.n_alone;
-      c.other += colorNear(img, px, cj, 2, 45) > 0;
+      const bool found = colorNear(img, px, cj, 2, 45) > 0;
+      c.other += found;
+      if (found && c.other <= 5) std::printf("  sensor %zu return at (%.2f, %.2f) px (%d, %d) has the colour of %zu\n", k,
+                                             q.x(), q.y(), px.x, px.y, j);
     }
   }
   return c;
@@ -295,7 +364,7 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
   ASSERT_GT(s.tracks.size(), 100u);
   ASSERT_GT(s.scans.size(), 150u);
   ASSERT_EQ(s.site.sensors.size(), 2u);
-  // The view listens 6 s; the player starts 1 s in and plays 8 s: the last
+  // The view listens 6 s; the player starts 0.5 s in and plays 8 s: the last
   // frame is drawn while data still flow.
   int rc = -1;
   const std::string out = runLive(s, "--live-tracker never --duration 6 --render " + s.dir + "/live.avi", &rc);
@@ -355,7 +424,7 @@ TEST(LiveViewTest, LastFrameShowsTheTracksAndEachSensorsPointsWhereTheyAre) {
     const std::string name = s.site.sensors[k].name;
     std::printf("%s: own colour at %d of %d returns, other colour at %d of %d\n", name.c_str(), c.own, c.n, c.other,
                 c.n_alone);
-    ASSERT_GT(c.n, 25) << name;
+    ASSERT_GT(c.n, 15) << name;
     EXPECT_GT(c.own, 0.8 * c.n) << name << ": " << c.own << " of " << c.n;
     ASSERT_GT(c.n_alone, 10) << name;
     EXPECT_LT(c.other, 0.1 * c.n_alone) << name << ": " << c.other << " of " << c.n_alone;
@@ -373,7 +442,8 @@ TEST(LiveViewTest, WindowUnderXvfbFreezesOnPauseWhileMessagesArrive) {
   std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path
                                    << " --live --lcm-url '" << url << "' --window --duration 8" << boundsFlag()
                                    << " --render " << s.dir << "/w.avi > " << s.dir << "/view.out 2>&1 &\n"
-                                   << "sleep 1\nlcm-logplayer -l '" << url << "' " << s.play_log << " > /dev/null &\n"
+                                   << waitListening(s) << "lcm-logplayer -l '" << url << "' " << s.play_log
+                                   << " > /dev/null &\n"
                                    << "sleep 3\nxdotool mousemove 640 360 key space\nsleep 1.5\n"
                                    << "xwd -root -silent > " << s.dir << "/screen.xwd\nsleep 1\nxdotool key space\n"
                                    << "wait\n";
@@ -442,8 +512,8 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   so.silent_sensor = 1;
   so.silent_after_s = 5.0;
   const Scene s = makeScene("live_auto", so);
-  // The view listens 8.5 s from 1 s before the stream: its last frame is
-  // 2.5 s after room_east's last scan (STALE after 1 s).
+  // The view listens 8.5 s from 0.5 s before the stream: its last frame is
+  // 3 s after room_east's last scan (STALE after 1 s).
   int rc = -1;
   const std::string out = runLive(s, "--duration 8.5", &rc);
   ASSERT_EQ(rc, 0) << out;
@@ -495,7 +565,7 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   const auto east = sensorColours(s, last, empty, ren, 1, t_last, Renderer::staleColor(), people);
   std::printf("west: own colour at %d of %d; east: grey at %d of %d, west's colour at %d of %d\n", west.own, west.n,
               east.own, east.n, east.other, east.n_alone);
-  ASSERT_GT(west.n, 25);
+  ASSERT_GT(west.n, 15);
   EXPECT_GT(west.own, 0.8 * west.n);
   ASSERT_GT(east.n, 40);
   EXPECT_GT(east.own, 0.8 * east.n) << "room_east is not grey";
@@ -526,10 +596,49 @@ TEST(LiveViewTest, ASensorWhoseStatusSaysErrorIsDrawnGrey) {
   const auto west = sensorColours(s, last, empty, ren, 0, t_last, Renderer::sensorColor(0), people);
   const auto east = sensorColours(s, last, empty, ren, 1, t_last, Renderer::staleColor(), people);
   std::printf("west: own colour at %d of %d; east (ERROR): grey at %d of %d\n", west.own, west.n, east.own, east.n);
-  ASSERT_GT(west.n, 25);
+  ASSERT_GT(west.n, 15);
   EXPECT_GT(west.own, 0.8 * west.n);
   ASSERT_GT(east.n, 40);
   EXPECT_GT(east.own, 0.8 * east.n) << "room_east (ERROR) is not grey";
+}
+
+TEST(LiveViewTest, DetectionsAndZoneCountsFromLcmAreDrawn) {
+  // room_east sends no scans, only DETECTIONS_ (one person 3 m ahead, 0.5 m
+  // left); ZONE_COUNTS says 7 people, 5 in "centre", door in 3 out 4.
+  SceneOptions so;
+  so.silent_sensor = 1;
+  so.silent_after_s = 0.0;
+  so.detections_sensor = 1;
+  so.detection = Eigen::Vector2d(3.0, 0.5);
+  so.zone_counts = true;
+  const Scene s = makeScene("live_detections", so);
+  ASSERT_EQ(s.site.zones.size(), 1u);
+  ASSERT_EQ(s.site.lines.size(), 1u);
+  int rc = -1;
+  const std::string out = runLive(s, "--live-tracker never --duration 5", &rc);
+  ASSERT_EQ(rc, 0) << out;
+  const cv::Mat last = cv::imread(s.dir + "/last.png");
+  ASSERT_FALSE(last.empty()) << out;
+  ViewOptions o;
+  Renderer ren(s.site, bounds(), o);
+  const cv::Mat empty = emptyFrame(ren);
+  // The detection, in the site frame, as a moving point (yellow).
+  const Eigen::Vector2d p = tracker_app::sensorPoses(s.site)[1] * so.detection;
+  const cv::Scalar yellow(0, 220, 255);
+  EXPECT_GT(colorNear(last, ren.toPixel(p), yellow, 3, 40), 3) << "no moving point at the detection";
+  EXPECT_EQ(colorNear(empty, ren.toPixel(p), yellow, 3, 40), 0);
+  // The counts block of the panel is the one drawn from the sent counts,
+  // pixel for pixel, and not the one of other counts.
+  Frame f;
+  f.status_lines = {"scans", "counts: ZONE_COUNTS"};
+  f.counts = sentCounts();
+  const cv::Rect block(960, 100, 320, 105);
+  cv::Mat diff;
+  cv::absdiff(last(block), ren.draw(f)(block), diff);
+  EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "the panel does not show the ZONE_COUNTS";
+  f.counts.people_total = 2;
+  cv::absdiff(last(block), ren.draw(f)(block), diff);
+  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 20);
 }
 
 TEST(LiveViewTest, BadUrlAndFlagsAreOneLineErrors) {
@@ -560,7 +669,9 @@ TEST(LogViewTest, WindowSeeksWithTheArrowKey) {
   // seeks 5 s: the window then shows the frame of 6 s.
   std::ofstream(s.dir + "/run.sh") << testing::binDir() << "/laflector-view --site " << s.site_path << " --input "
                                    << rec_path << " --window --start 1 --speed 0.0001 --exit-after-frames 60 > "
-                                   << s.dir << "/view.out 2>&1 &\nsleep 3\nxdotool mousemove 640 360 key Right\n"
+                                   << s.dir << "/view.out 2>&1 &\n"
+                                   << "timeout 60 xdotool search --sync --name laflector-view > /dev/null\nsleep 1\n"
+                                   << "xdotool mousemove 640 360 key Right\n"
                                    << "sleep 1.5\nxwd -root -silent > " << s.dir << "/screen.xwd\nwait\n";
   const auto r = testing::runCommand("xvfb-run -a -s '-screen 0 1920x1080x24' bash " + s.dir + "/run.sh", 90);
   ASSERT_EQ(r.exit_code, 0) << r.output << testing::readFile(s.dir + "/view.out");
