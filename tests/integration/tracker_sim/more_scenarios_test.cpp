@@ -1,5 +1,5 @@
-// multi, crowd, standing, faults: run 1 of each in CI (all five runs and the
-// KF/PF table: bench/tracker/tracker_scores).
+// multi, crowd, standing, faults: one run of each in CI (all five runs and the
+// KF/PF table: scripts/tracker_scores.sh).
 #include <iostream>
 
 #include <gtest/gtest.h>
