@@ -3,7 +3,7 @@
 # Each sensor's scans are compared with its reference background
 # (background_<sensor>.yaml beside the site's map, written by laflector-calibrate).
 match_tolerance_m: 0.15        # a return within this of the reference surface matches it [m]
-threshold: 0.25                # mismatch fraction (returns behind the surface or missing) that is suspect
+threshold: 0.15                # mismatch fraction (returns behind the surface or missing) that is suspect
 min_beams: 200                 # fewer compared beams in the window: no verdict (mismatch -1)
 window_s: 2.0                  # the mismatch is over the scans of the last window [s]
 hold_s: 3.0                    # BUMPED after this long above the threshold; OK again after this long below [s]

@@ -26,8 +26,10 @@ namespace laflector::calibration {
 struct BumpCheckOptions {
   /// A return within this of a beam's static range matches it [m].
   double match_tolerance_m = 0.15;
-  /// Mismatch fraction above which the sensor is reported bumped.
-  double threshold = 0.25;
+  /// Mismatch fraction above which the sensor is reported bumped. Unmoved
+  /// sensors stay below ~0.06 on the real recordings (people walking past,
+  /// dropouts); a real laser turned by 1 deg reaches ~0.16, by 3 deg ~0.32.
+  double threshold = 0.15;
   /// Fewer compared beams than this: no verdict (mismatch -1).
   int64_t min_beams = 200;
 };

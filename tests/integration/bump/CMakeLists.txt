@@ -7,3 +7,7 @@ if(TARGET laflector_tracker_app AND TARGET laflector_calibration_job)
   laflector_add_test(bump_live_test SOURCES bump_live_test.cpp
     DEPS laflector::tracker_app laflector::calibration_job laflector::node laflector::sim laflector::sensors TIMEOUT 300)
 endif()
+if(TARGET laflector_tracker_app AND TARGET laflector_calibration_job)
+  laflector_add_test(bump_real_test SOURCES bump_real_test.cpp
+    DEPS laflector::tracker_app laflector::calibration_job laflector::sensors TIMEOUT 300)
+endif()

@@ -34,6 +34,7 @@ using laflector_lcm::sensor_status_t;
 
 constexpr double kBumpT = 15.0;
 constexpr double kSpeed = 4.0;
+const double kThreshold = calibration::BumpCheckOptions{}.threshold;
 
 struct StatusRow {
   std::string sensor;
@@ -142,12 +143,12 @@ TEST_F(BumpLive, StatusCarriesTheMismatchAndBumpedForTheBumpedSensorOnly) {
     std::printf("%-10s STATUS: %d with a mismatch, max %.3f before the bump, %.3f after; %d BUMPED\n", name.c_str(),
                 with_value[name], max_before[name], max_after[name], bumped[name]);
     EXPECT_GT(with_value[name], 20) << name;
-    EXPECT_LT(max_before[name], 0.25) << name;
+    EXPECT_LT(max_before[name], kThreshold) << name;
     if (name == "lab_se") {
-      EXPECT_GT(max_after[name], 0.25);
+      EXPECT_GT(max_after[name], kThreshold);
       EXPECT_GT(bumped[name], 5);
     } else {
-      EXPECT_LT(max_after[name], 0.25) << name;
+      EXPECT_LT(max_after[name], kThreshold) << name;
       EXPECT_EQ(bumped[name], 0) << name;
     }
   }
@@ -238,11 +239,11 @@ TEST_F(BumpLive, NodeStatusCarriesTheMismatchOfItsOwnSensor) {
     std::printf("laflector-node %-7s STATUS: %d with a mismatch, max %.3f before the bump, %.3f after; %d BUMPED\n",
                 name.c_str(), with_value[name], max_before[name], max_after[name], bumped[name]);
     EXPECT_GT(with_value[name], 20) << name;
-    EXPECT_LT(max_before[name], 0.25) << name;
+    EXPECT_LT(max_before[name], kThreshold) << name;
   }
-  EXPECT_GT(max_after["lab_se"], 0.25);
+  EXPECT_GT(max_after["lab_se"], kThreshold);
   EXPECT_GT(bumped["lab_se"], 5);
-  EXPECT_LT(max_after["lab_ne"], 0.25);
+  EXPECT_LT(max_after["lab_ne"], kThreshold);
   EXPECT_EQ(bumped["lab_ne"], 0);
   std::printf("laflector-node: first BUMPED at scene t = %.2f s\n", first_bumped_t);
   EXPECT_GT(first_bumped_t, kBumpT + 2.5);

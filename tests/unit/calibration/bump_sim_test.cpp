@@ -2,7 +2,9 @@
 // one sensor knocked by 10 cm / 3 deg mid-recording; the others and a busy
 // hall with 30 people must not be flagged.
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <map>
 
@@ -119,6 +121,23 @@ TEST(BumpSim, NoFalseAlarmInACrowd) {
   }
 }
 
+TEST(BumpSim, NoFalseAlarmWithDropoutsJitterTruncatedScansAndAStoppedSensor) {
+  // `faults`: 2-3 % random no-returns, stamp jitter, truncated scans, 8 s of silence.
+  const sim::Scenario sc = sim::makeScenario("faults", 1);
+  sim::SimOptions so;
+  so.write_bag = false;
+  const sim::SimOutput out = sim::simulate(sc, so);
+  const auto refs = references(out, 10.0);
+  const BumpWatchOptions o;
+  const auto f = watch(out, refs, o, 1e9);
+  for (const auto& [name, x] : f) {
+    std::printf("faults %-10s mismatch max %.3f\n", name.c_str(), x.max_before);
+    EXPECT_GE(x.max_before, 0.0) << name;
+    EXPECT_LT(x.max_before, 0.5 * o.check.threshold) << name;
+    EXPECT_FALSE(x.ever_excluded) << name;
+  }
+}
+
 }  // namespace
 }  // namespace laflector::calibration
 
@@ -151,6 +170,94 @@ TEST(BumpWatchOptions, ShippedDefaultsFileEqualsTheBuiltInDefaultsAndIsStrict) {
     EXPECT_NE(std::string(e.what()).find("threshhold"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("bump_bad.yaml"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace laflector::calibration
+
+namespace laflector::calibration {
+namespace {
+
+// A 100-beam sensor facing a wall 5 m away on every beam.
+StaticEnvironment wallReference() {
+  StaticEnvironment env;
+  env.sensor = "s";
+  env.angle_min_rad = -0.5;
+  env.angle_increment_rad = 0.01;
+  env.static_range_m.assign(100, 5.0f);
+  completeStaticEnvironment(env);
+  return env;
+}
+
+sensors::Scan wallScan(double t_s, float range_m) {
+  sensors::Scan s;
+  s.sensor = "s";
+  s.stamp_ns = static_cast<int64_t>(t_s * 1e9);
+  s.angle_min_rad = -0.5f;
+  s.angle_increment_rad = 0.01f;
+  s.range_min_m = 0.05f;
+  s.range_max_m = 20.0f;
+  s.ranges_m.assign(100, range_m);
+  return s;
+}
+
+TEST(BumpWatch, SuspectAtOnceBumpedAfterHoldOkAgainAfterHoldBelow) {
+  BumpWatchOptions o;  // window 2 s, hold 3 s, threshold 0.15, 200 beams
+  BumpWatch w(wallReference(), o);
+  double t = 0;
+  auto feed = [&](double until_s, float range_m) {
+    for (; t < until_s - 1e-9; t += 0.1) w.add(wallScan(t, range_m));
+  };
+  feed(5.0, 5.0f);
+  EXPECT_EQ(w.state(), BumpState::kOk);
+  EXPECT_NEAR(w.mismatch(), 0.0, 1e-12);
+  EXPECT_TRUE(w.useDetections());
+  // Seen through the wall: 0.3 m behind it on every beam.
+  feed(6.5, 5.3f);
+  EXPECT_EQ(w.state(), BumpState::kSuspect);
+  EXPECT_FALSE(w.useDetections());
+  feed(9.5, 5.3f);
+  EXPECT_EQ(w.state(), BumpState::kBumped);
+  EXPECT_NEAR(w.mismatch(), 1.0, 1e-12);
+  // A crowd in front of every beam: no evidence, no verdict, still bumped.
+  feed(15.0, 2.0f);
+  EXPECT_EQ(w.mismatch(), -1.0);
+  EXPECT_EQ(w.state(), BumpState::kBumped);
+  // Put back: OK again once below the threshold for hold_s (after the window clears).
+  feed(17.0, 5.0f);
+  EXPECT_EQ(w.state(), BumpState::kBumped);
+  feed(21.0, 5.0f);
+  EXPECT_EQ(w.state(), BumpState::kOk);
+  EXPECT_TRUE(w.useDetections());
+  EXPECT_NEAR(w.maxMismatch(), 1.0, 1e-12);
+}
+
+TEST(BumpWatch, PeopleInFrontOfTheWallsNeverRaiseTheMismatch) {
+  BumpWatch w(wallReference(), BumpWatchOptions{});
+  for (int k = 0; k < 100; ++k) {
+    sensors::Scan s = wallScan(0.1 * k, 5.0f);
+    for (int b = 0; b < 100; ++b)
+      if ((b + k) % 3 != 0) s.ranges_m[static_cast<std::size_t>(b)] = 1.0f + 0.03f * static_cast<float>(b % 7);  // legs, bodies
+    w.add(s);
+    EXPECT_LE(w.mismatch(), 0.0);  // 0 or no verdict yet
+    EXPECT_TRUE(w.useDetections());
+  }
+  EXPECT_EQ(w.maxMismatch(), 0.0);
+}
+
+TEST(BumpWatch, BackgroundFileGivesTheFarthestSurfaceAndSkipsOpenSpace) {
+  mapping::BackgroundModel bg;
+  // Beams 0..49 see a wall at 4 m; beams 50..99 see nothing (open space).
+  for (int k = 0; k < 100; ++k) {
+    sensors::Scan s = wallScan(0.1 * k, 4.0f);
+    for (std::size_t b = 50; b < 100; ++b) s.ranges_m[b] = std::numeric_limits<float>::infinity();
+    bg.update(s);
+  }
+  const StaticEnvironment env = staticEnvironmentFromBackground(bg);
+  ASSERT_EQ(env.beams(), 100u);
+  EXPECT_NEAR(env.static_range_m[10], 4.0, 0.02);
+  EXPECT_TRUE(std::isnan(env.static_range_m[70]));
+  EXPECT_GT(env.points.size(), 30u);
 }
 
 }  // namespace
