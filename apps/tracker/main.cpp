@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--bump-options", o.bump_options_path, "bumped-sensor check options YAML (maps/bump_default.yaml)");
   app.add_option("--bump-reference", o.bump_reference_dir, "folder of reference backgrounds (default: the site map's)");
   app.add_flag("--auto-recalibrate", o.auto_recalibrate, "recalibrate a bumped sensor in place from its next scans");
+  app.add_option("--recalibrated-out", o.recalibrated_out, "after a recalibration in place, write the site there");
   app.add_flag("--no-bump-check", [&](int64_t) { o.bump_check = false; }, "do not check sensors for bumps");
   app.add_option("--model", o.model, "motion model: kalman (default) or particle");
   app.add_option("--reorder-window", o.reorder_window_s, "reorder window [s] (offline 0.5, live 0.1)");
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
       l.site_path = o.site_path, l.options_path = o.options_path, l.detector_options_path = o.detector_options_path;
       l.background_dir = o.background_dir, l.model = o.model, l.tracks_csv = o.tracks_csv, l.quiet = o.quiet;
       l.bump_options_path = o.bump_options_path, l.bump_reference_dir = o.bump_reference_dir;
-      l.auto_recalibrate = o.auto_recalibrate, l.bump_check = o.bump_check;
+      l.auto_recalibrate = o.auto_recalibrate, l.bump_check = o.bump_check, l.recalibrated_out = o.recalibrated_out;
       if (app.count("--reorder-window")) l.reorder_window_s = o.reorder_window_s;
       laflector::tracker_app::runLive(l);
     } else {

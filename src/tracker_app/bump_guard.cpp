@@ -110,6 +110,7 @@ BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const std::v
         e->new_pose = r.pose;
         e->residual_rms_m = r.quality.residual_rms_m;
         p.watch.setReference(r.reference);
+        ++p.recalibrations;
         v.recalibrated = true;
         v.pose = r.pose;
         v.scans = std::move(p.collected);

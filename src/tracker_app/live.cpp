@@ -14,6 +14,7 @@
 #include "detection/lcm_detection_codec.h"
 #include "sensors/lcm_scan_codec.h"
 #include "tracker_app/bump_guard.h"
+#include "tracker_app/recalibrated_site.h"
 #include "tracker_app/track_output.h"
 
 namespace laflector::tracker_app {
@@ -106,6 +107,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.bump_reference_dir = o.bump_reference_dir;
   oo.auto_recalibrate = o.auto_recalibrate;
   oo.bump_check = o.bump_check;
+  oo.recalibrated_out = o.recalibrated_out;
   oo.model = o.model;
   oo.reorder_window_s = o.reorder_window_s;
   TrackerPipeline pipe(site, loadPipelineOptions(oo));
@@ -128,6 +130,10 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
     if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
+    if (e.kind == calibration::BumpEvent::Kind::kRecalibrated && !o.recalibrated_out.empty()) {
+      const std::string path = saveRecalibratedSite(pipe, o.recalibrated_out);
+      if (!o.quiet) std::cerr << "laflector-tracker: recalibrated site written to " << path << "\n";
+    }
     result.bump_events.push_back(e);
   };
   if (!o.quiet)

@@ -24,6 +24,7 @@ struct LiveOptions {
   std::string bump_reference_dir;
   bool auto_recalibrate = false;
   bool bump_check = true;
+  std::string recalibrated_out;
   std::string model;
   std::string tracks_csv;         ///< optional copy of what is published
   double reorder_window_s = 0.1;  ///< live latency/robustness trade-off [s]

@@ -13,6 +13,7 @@
 #include "common/progress.h"
 #include "common/time.h"
 #include "tracker_app/bump_guard.h"
+#include "tracker_app/recalibrated_site.h"
 #include "tracker_app/track_output.h"
 
 namespace laflector::tracker_app {
@@ -127,6 +128,10 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
     if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
+    if (e.kind == calibration::BumpEvent::Kind::kRecalibrated && !o.recalibrated_out.empty()) {
+      const std::string path = saveRecalibratedSite(pipe, o.recalibrated_out);
+      if (!o.quiet) std::cerr << "laflector-tracker: recalibrated site written to " << path << "\n";
+    }
   };
 
   // Single-sensor site: every scan of the recording's one scan topic feeds

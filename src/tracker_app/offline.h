@@ -29,6 +29,9 @@ struct OfflineOptions {
   std::string bump_reference_dir; ///< --bump-reference: folder of reference backgrounds (default: see PipelineOptions)
   bool auto_recalibrate = false;  ///< --auto-recalibrate: recalibrate a bumped sensor in place (overrides the YAML)
   bool bump_check = true;         ///< false: --no-bump-check
+  /// --recalibrated-out DIR: after each in-place recalibration, the site as
+  /// now tracked (tracker_app/recalibrated_site.h), for the next start.
+  std::string recalibrated_out;
   std::string model;              ///< --model kalman|particle (overrides the options file)
   double reorder_window_s = 0.5;  ///< --reorder-window [s]
   /// --warmup: the backgrounds are first learnt from this much of the

@@ -123,8 +123,6 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   detectorFor(sensor);
   if (bump_) {
     BumpGuard::Verdict v = bump_->add(sensor, scan, sensorPoses(site_));
-    for (const auto& e : bump_->takeNewEvents())
-      if (on_bump) on_bump(e);
     if (v.recalibrated) {
       // Resume with the new pose and a background learnt from the scans it
       // was estimated from (the old one describes the old view).
@@ -137,6 +135,9 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
         det->setBackground(std::move(bg));
       }
     }
+    // Reported once the pipeline runs with the new pose and background.
+    for (const auto& e : bump_->takeNewEvents())
+      if (on_bump) on_bump(e);
     if (!v.use) {
       // A bumped sensor's detections would be placed wrong and its scan would
       // mislead the occlusion reasoning: neither is used.

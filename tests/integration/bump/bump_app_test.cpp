@@ -109,7 +109,7 @@ TEST_F(BumpApp, OfflineSummaryFlagsOnlyTheBumpedSensorSecondsAfterTheBump) {
 }
 
 TEST_F(BumpApp, AutoRecalibrationRecoversThePoseAndTheTrackingAccuracy) {
-  const auto j = track("auto", "sim/scans.lcmlog", "--auto-recalibrate");
+  const auto j = track("auto", "sim/scans.lcmlog", "--auto-recalibrate --recalibrated-out " + dir_ + "/recal_live");
   ASSERT_EQ(j["bump_events"].size(), 2u) << j["bump_events"].dump();
   const auto& e = j["bump_events"][1];
   EXPECT_EQ(e["event"], "recalibrated");
@@ -139,6 +139,39 @@ TEST_F(BumpApp, AutoRecalibrationRecoversThePoseAndTheTrackingAccuracy) {
   EXPECT_LT(motp, 0.045);
   EXPECT_GT(mota, mota_u + 0.2);
   EXPECT_GT(motp_u, motp + 0.02);
+}
+
+TEST_F(BumpApp, RecalibratedSiteWrittenByTheTrackerIsWhatARestartNeeds) {
+  // Written by the auto-recalibration run (run it first if this test runs alone).
+  if (!fs::exists(dir_ + "/recal_live/site.yaml"))
+    track("auto", "sim/scans.lcmlog", "--auto-recalibrate --recalibrated-out " + dir_ + "/recal_live");
+  const site::Site s = site::loadSite(dir_ + "/recal_live/site.yaml");
+  const Pose2 t = truePoseAfter();
+  const Pose2 p = *s.findByName("lab_se")->pose;
+  EXPECT_LT(std::hypot(p.x - t.x, p.y - t.y), 0.02);
+  EXPECT_EQ(s.map, "map.yaml");
+  for (const auto& x : s.sensors) EXPECT_TRUE(fs::exists(dir_ + "/recal_live/background_" + x.name + ".yaml")) << x.name;
+  // A recording made after the bump, tracked from that site: nobody is flagged.
+  auto sim = testing::runCommand(testing::binDir() +
+                                 "/laflector-sim --scenario multi --run 1 --seed 7 --duration 20 --bump lab_se,0,0.1,0,3 --out " +
+                                 dir_ + "/sim_after");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string cmd = testing::binDir() + "/laflector-tracker --site " + dir_ + "/recal_live/site.yaml --input " +
+                          dir_ + "/sim_after/scans.lcmlog --tracks-csv " + dir_ + "/after.csv --summary-json " + dir_ +
+                          "/after.json";
+  auto r = testing::runCommand(cmd, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir_ + "/after.json"));
+  EXPECT_TRUE(j["bump_events"].empty()) << j["bump_events"].dump();
+  for (const auto& x : j["sensors"]) {
+    std::printf("restarted from the recalibrated site: %-10s mismatch max %.3f\n", x["name"].get<std::string>().c_str(),
+                x["background_mismatch_max"].get<double>());
+    EXPECT_GE(x["background_mismatch_max"].get<double>(), 0.0);
+    EXPECT_LT(x["background_mismatch_max"].get<double>(), 0.05) << x["name"];
+  }
+  const auto [mota, motp] = score("after", "sim_after", 0.0);
+  std::printf("tracked from the recalibrated site: MOTA %.3f, MOTP %.3f m\n", mota, motp);
+  EXPECT_LT(motp, 0.045);
 }
 
 TEST_F(BumpApp, RecalibrateCommandReEstimatesOneSensorFromALaterRecording) {
