@@ -7,13 +7,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "calibration/calibrate_job.h"
+#include "../calibrate/two_lasers_site.h"
 #include "sensors/ros1_bag_writer.h"
 #include "sensors/scan_source.h"
 #include "site/site.h"
@@ -31,15 +31,7 @@ constexpr double kTurnDeg = 3.0;
 TEST(BumpRealBag, TurnedLaserIsFlaggedAndRecalibratedUntouchedOnesAreNot) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/two_lasers_walkers.bag");
   const std::string dir = testing::makeTempDir("bump_real");
-  {
-    std::ofstream s(dir + "/site.yaml");
-    s << "name: two_lasers\nsensors:\n  - name: front_laser\n    topic: front_laser_link\n"
-         "  - name: back_laser\n    topic: back_laser_link\n";
-  }
-  calibration::CalibrateJobOptions c;
-  c.site_path = dir + "/site.yaml";
-  c.input_path = bag;
-  c.out_path = dir + "/cal/site.yaml";
+  calibration::CalibrateJobOptions c = testing::twoLasersCalibration(dir, bag);
   c.max_duration_s = 25.0;
   std::ostringstream log;
   const auto cal = calibration::runCalibrateJob(c, log);

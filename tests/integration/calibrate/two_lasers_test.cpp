@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "calibration/calibrate_job.h"
+#include "two_lasers_site.h"
 #include "testing/test_util.h"
 
 namespace laflector {
@@ -38,15 +39,7 @@ TEST(CalibrateRealBag, TwoLasersStaticPointsAndWalkersCoincide) {
   LAFLECTOR_REQUIRE_DATA(front_csv, "labels/two_lasers_walkers_front_legs.csv");
   LAFLECTOR_REQUIRE_DATA(back_csv, "labels/two_lasers_walkers_back_legs.csv");
   const std::string dir = testing::makeTempDir("calibrate_two_lasers");
-  {
-    std::ofstream s(dir + "/site.yaml");
-    s << "name: two_lasers\nsensors:\n  - name: front_laser\n    topic: front_laser_link\n"
-         "  - name: back_laser\n    topic: back_laser_link\n";
-  }
-  calibration::CalibrateJobOptions o;
-  o.site_path = dir + "/site.yaml";
-  o.input_path = bag;
-  o.out_path = dir + "/calibrated.yaml";
+  const calibration::CalibrateJobOptions o = testing::twoLasersCalibration(dir, bag);
   std::ostringstream log;
   const auto job = calibration::runCalibrateJob(o, log);
   std::printf("%s", log.str().c_str());

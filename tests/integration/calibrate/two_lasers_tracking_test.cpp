@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "calibration/calibrate_job.h"
+#include "two_lasers_site.h"
 #include "site/site.h"
 #include "testing/test_util.h"
 #include "tracker_app/offline.h"
@@ -18,15 +19,7 @@ namespace {
 TEST(CalibrateRealBag, TrackingWithTheCalibratedSiteGivesOneTrackPerWalker) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/two_lasers_walkers.bag");
   const std::string dir = testing::makeTempDir("calibrate_two_lasers_track");
-  {
-    std::ofstream s(dir + "/site.yaml");
-    s << "name: two_lasers\nsensors:\n  - name: front_laser\n    topic: front_laser_link\n"
-         "  - name: back_laser\n    topic: back_laser_link\n";
-  }
-  calibration::CalibrateJobOptions c;
-  c.site_path = dir + "/site.yaml";
-  c.input_path = bag;
-  c.out_path = dir + "/calibrated.yaml";
+  const calibration::CalibrateJobOptions c = testing::twoLasersCalibration(dir, bag);
   std::ostringstream log;
   calibration::runCalibrateJob(c, log);
 
