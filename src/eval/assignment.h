@@ -1,6 +1,7 @@
 #pragma once
-/// @file Rectangular linear assignment (Hungarian / Kuhn-Munkres with
-/// potentials, O(n^2 m)).
+/// @file Rectangular linear assignment for the metrics: forbidden pairs
+/// (inf/NaN) on top of the project's one Hungarian solver
+/// (assignment/hungarian.h).
 
 #include <utility>
 #include <vector>

@@ -2,5 +2,5 @@
 # particle_filter.cpp.
 laflector_add_library(tracking
   SOURCES tracker_options.cpp hungarian.cpp track_filter.cpp particle_filter.cpp tracker.cpp
-  DEPS laflector::common Eigen3::Eigen)
+  DEPS laflector::assignment laflector::common Eigen3::Eigen)
 target_link_libraries(laflector_tracking PRIVATE mrpt::bayes mrpt::random)

@@ -1,6 +1,6 @@
 #pragma once
-/// @file Optimal assignment (Hungarian / Kuhn-Munkres, O(n^2 m) with
-/// potentials, after Jonker-Volgenant's shortest augmenting path form).
+/// @file Optimal assignment for data association: gating (+inf) on top of
+/// the project's one Hungarian solver (assignment/hungarian.h).
 
 #include <limits>
 #include <vector>
