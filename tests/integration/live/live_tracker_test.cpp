@@ -11,12 +11,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
@@ -66,7 +68,7 @@ const std::string& recordingDir() {
 // An LCM URL of this test process (other tests run in parallel).
 std::string udpmUrl(int ttl) {
   return "udpm://239.255.76.68:" + std::to_string(7000 + getpid() % 2000) + "?ttl=" + std::to_string(ttl) +
-         "&recv_buf_size=4194304";  // bursts (the reorder window flushed at the end) are not dropped
+         "&recv_buf_size=4194304";  // a larger socket buffer for the bursts (see kUntilS)
 }
 
 // Events of one channel of an LCM log whose utime lies in [t0_s, t1_s) of the
@@ -242,6 +244,7 @@ void expectLikeOffline(const Published& p) {
   // The tracks are the offline run's (same stamps, ids, positions), one
   // TRACKS message per update (all of them up to kUntilS, some of the final
   // burst).
+  ASSERT_FALSE(p.tracks.empty());
   const int64_t epoch_us = sim::Scenario{}.epoch_ns / 1000;
   std::set<int64_t> seqs;
   int64_t last_seq_before = 0;
@@ -391,6 +394,7 @@ TEST(LiveTracker, StoppedNodeGoesStaleHandsOverAndIsUsedAgainWhenRestarted) {
 class NetnsLab {
  public:
   NetnsLab() {
+    removeLeftovers();
     const std::string p = "lf" + std::to_string(getpid());
     hosts_ = {p + "t", p + "a", p + "b"};
     for (const auto& ns : {hosts_.tracker, hosts_.west, hosts_.east}) {
@@ -419,6 +423,21 @@ class NetnsLab {
   const Hosts& hosts() const { return hosts_; }
 
  private:
+  // Namespaces of an earlier run of this test whose process is gone (killed
+  // by a timeout before its destructors ran): lf<pid>{t,a,b} with a dead pid.
+  static void removeLeftovers() {
+    std::istringstream list(testing::runCommand("ip netns list", 10).output);
+    std::string line;
+    while (std::getline(list, line)) {
+      const std::string name = line.substr(0, line.find(' '));
+      if (name.size() < 4 || name.compare(0, 2, "lf") != 0 || std::string("tab").find(name.back()) == std::string::npos)
+        continue;
+      const std::string digits = name.substr(2, name.size() - 3);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (kill(static_cast<pid_t>(std::stol(digits)), 0) != 0 && errno == ESRCH)
+        testing::runCommand("ip netns del " + name, 10);
+    }
+  }
   bool sh(const std::string& cmd) {
     const auto r = testing::runCommand(cmd, 20);
     if (r.exit_code != 0 && error_.empty()) error_ = cmd + ": " + r.output;
