@@ -1,3 +1,6 @@
 laflector_add_library(detection
-  SOURCES clustering.cpp person_detector.cpp detection_pipeline.cpp synthetic_scene.cpp lcm_detection_codec.cpp
+  SOURCES clustering.cpp person_detector.cpp detector_factory.cpp detection_pipeline.cpp synthetic_scene.cpp
+          lcm_detection_codec.cpp
   DEPS laflector::mapping laflector::sensors laflector::site laflector::common laflector::lcm_types Eigen3::Eigen)
+# Where the shipped models of the learned detectors are (defaultModelPath).
+target_compile_definitions(laflector_detection PRIVATE LAFLECTOR_MODEL_DIR="${PROJECT_SOURCE_DIR}/maps/models")

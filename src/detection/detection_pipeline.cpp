@@ -1,5 +1,7 @@
 #include "detection/detection_pipeline.h"
 
+#include <filesystem>
+
 #include "common/error.h"
 #include "common/strict_yaml.h"
 
@@ -7,7 +9,11 @@ namespace laflector::detection {
 
 DetectorOptions DetectorOptions::fromYaml(const std::string& path) {
   StrictMap m(loadYamlFile(path), path);
-  return fromMap(m);
+  DetectorOptions o = fromMap(m);
+  const std::filesystem::path model(o.learned.model);
+  if (!o.learned.model.empty() && model.is_relative())
+    o.learned.model = (std::filesystem::path(path).parent_path() / model).string();
+  return o;
 }
 
 DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
@@ -16,6 +22,8 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.use_background = m.get<bool>("use_background", o.use_background);
   o.learn_online = m.get<bool>("learn_online", o.learn_online);
   o.map_require_free = m.get<bool>("map_require_free", o.map_require_free);
+  o.learned.model = m.get<std::string>("model", o.learned.model);
+  o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
   if (auto b = m.map("background")) o.background = mapping::BackgroundOptions::fromMap(*b);
   if (auto c = m.map("cluster")) {
     ClusterOptions& x = o.cluster;
@@ -52,14 +60,15 @@ void DetectorOptions::validate(const std::string& where) const {
   background.validate(where + ": background");
   cluster.validate(where + ": cluster");
   heuristic.validate(where + ": heuristic");
-  makePersonDetector(detector, heuristic);  // throws ConfigError for an unknown name
+  learned.validate(where);
+  checkPersonDetectorName(detector);  // ConfigError listing the known names
 }
 
 DetectionPipeline::DetectionPipeline(std::string sensor, site::MountHeight mount, DetectorOptions options)
     : sensor_(std::move(sensor)), mount_(mount), options_(std::move(options)) {
   options_.validate("DetectorOptions for sensor '" + sensor_ + "'");
   if (options_.use_background) background_ = std::make_unique<mapping::BackgroundModel>(options_.background);
-  detector_ = makePersonDetector(options_.detector, options_.heuristic);
+  detector_ = makePersonDetector(options_.detector, options_.heuristic, options_.learned);
 }
 
 DetectionPipeline::~DetectionPipeline() = default;
@@ -69,6 +78,10 @@ DetectionPipeline& DetectionPipeline::operator=(DetectionPipeline&&) noexcept = 
 void DetectionPipeline::setBackground(mapping::BackgroundModel model) {
   background_ = std::make_unique<mapping::BackgroundModel>(std::move(model));
   options_.use_background = true;
+}
+
+void DetectionPipeline::setPersonDetector(std::unique_ptr<PersonDetector> detector) {
+  if (detector) detector_ = std::move(detector);
 }
 
 void DetectionPipeline::setStaticMap(std::shared_ptr<const mapping::StaticMap> map, const geometry::Pose2& T_site_sensor) {
@@ -114,6 +127,7 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
   DetectorContext ctx;
   ctx.scan = &scan;
   ctx.mount = mount_;
+  ctx.kept_beams = &moving_;
   SensorDetections out;
   out.sensor = sensor_;
   out.stamp_ns = scan.stamp_ns;

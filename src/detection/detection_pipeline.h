@@ -27,9 +27,11 @@ class StrictMap;
 namespace laflector::detection {
 
 struct DetectorOptions {
-  /// Person detector by name (makePersonDetector): "heuristic".
+  /// Person detector by name (makePersonDetector): "heuristic", "trees".
   std::string detector = "heuristic";
-  /// Compare with a per-beam background model; false = every return moves.
+  /// Compare with a per-beam background model; false = every valid return
+  /// is clustered and handed to the detector (a sensor on a moving platform,
+  /// as the PeTra and leg_detector evaluations ran). Works with every detector.
   bool use_background = true;
   /// Keep learning the background from every scan processed.
   bool learn_online = true;
@@ -39,10 +41,13 @@ struct DetectorOptions {
   mapping::BackgroundOptions background;
   ClusterOptions cluster;
   HeuristicOptions heuristic;
+  /// Learned detectors: model file (empty = the shipped one) and min_score.
+  LearnedDetectorOptions learned;
 
-  /// Keys: detector, use_background, learn_online, map_require_free, background: {...},
-  /// cluster: {...}, heuristic: {...}; every key optional, unknown keys are a
-  /// ConfigError naming the key and file.
+  /// Keys: detector, use_background, learn_online, map_require_free, model,
+  /// min_score, background: {...}, cluster: {...}, heuristic: {...}; every key
+  /// optional, unknown keys are a ConfigError naming the key and file. A
+  /// relative `model` path is taken relative to the YAML file's folder.
   static DetectorOptions fromYaml(const std::string& path);
   static DetectorOptions fromMap(StrictMap& m);
   void validate(const std::string& where) const;
@@ -66,6 +71,11 @@ class DetectionPipeline {
   /// T_site_sensor places this sensor in it. nullptr removes it.
   void setStaticMap(std::shared_ptr<const mapping::StaticMap> map, const geometry::Pose2& T_site_sensor);
   const mapping::StaticMap* staticMap() const { return map_.get(); }
+
+  /// Replaces the person detector built from options().detector (a detector
+  /// made outside, e.g. with its own model); nullptr is ignored.
+  void setPersonDetector(std::unique_ptr<PersonDetector> detector);
+  const PersonDetector& personDetector() const { return *detector_; }
 
   /// Processes one scan of this sensor.
   SensorDetections process(const sensors::Scan& scan);

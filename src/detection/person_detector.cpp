@@ -155,13 +155,4 @@ std::vector<Detection> HeuristicDetector::detect(const std::vector<Cluster>& clu
   return out;
 }
 
-std::vector<std::string> personDetectorNames() { return {"heuristic"}; }
-
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic) {
-  if (name == "heuristic") return std::make_unique<HeuristicDetector>(heuristic);
-  std::string known;
-  for (const auto& n : personDetectorNames()) known += (known.empty() ? "" : ", ") + n;
-  throw ConfigError("unknown person detector '" + name + "' (known: " + known + ")");
-}
-
 }  // namespace laflector::detection

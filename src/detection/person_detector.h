@@ -3,6 +3,7 @@
 /// detections. The interface lets learned detectors (random trees, CNN) plug
 /// in beside the heuristic; makePersonDetector() selects one by name.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,6 +54,24 @@ struct HeuristicOptions {
 struct DetectorContext {
   const sensors::Scan* scan = nullptr;  ///< the scan the clusters came from
   site::MountHeight mount = site::MountHeight::kLeg;
+  /// Per beam (size scan->size()), 1 where the front end kept the return:
+  /// in front of the background, or every return when there is no
+  /// background model (moving platform). Detectors that look at the scan
+  /// itself rather than at the clusters (an occupancy-image network) use only
+  /// these beams. nullptr = every return.
+  const std::vector<uint8_t>* kept_beams = nullptr;
+};
+
+/// Options of the learned detectors ("trees", "cnn").
+struct LearnedDetectorOptions {
+  /// Model file; empty = the model shipped in the source tree for that
+  /// detector (defaultModelPath). A missing or unreadable file is a
+  /// ConfigError naming it.
+  std::string model;
+  /// Detections whose score (person probability) is below this are dropped.
+  double min_score = 0.5;
+
+  void validate(const std::string& where) const;
 };
 
 class PersonDetector {
@@ -84,9 +103,17 @@ class HeuristicDetector : public PersonDetector {
   HeuristicOptions options_;
 };
 
-/// "heuristic" -> HeuristicDetector; an unknown name is a ConfigError that
-/// lists the known ones.
+/// "heuristic" -> HeuristicDetector, "trees" -> RTreesDetector (model from
+/// `learned`); an unknown name is a ConfigError that lists the known ones.
+/// Defined in detector_factory.cpp.
 std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic = {});
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
+                                                   const LearnedDetectorOptions& learned);
 std::vector<std::string> personDetectorNames();
+/// Throws the ConfigError of makePersonDetector for an unknown name (loads nothing).
+void checkPersonDetectorName(const std::string& name);
+/// The model shipped for a learned detector (maps/models/ in the source tree),
+/// "" for detectors without a model.
+std::string defaultModelPath(const std::string& name);
 
 }  // namespace laflector::detection

@@ -1,0 +1,43 @@
+// makePersonDetector: the one place that maps a detector name to its class.
+#include "common/error.h"
+#include "detection/person_detector.h"
+
+#ifndef LAFLECTOR_MODEL_DIR
+#define LAFLECTOR_MODEL_DIR "maps/models"
+#endif
+
+namespace laflector::detection {
+
+void LearnedDetectorOptions::validate(const std::string& where) const {
+  if (!(min_score >= 0.0 && min_score <= 1.0)) throw ConfigError(where + ": min_score must be in [0, 1]");
+}
+
+std::vector<std::string> personDetectorNames() { return {"heuristic"}; }
+
+void checkPersonDetectorName(const std::string& name) {
+  for (const auto& n : personDetectorNames())
+    if (n == name) return;
+  std::string known;
+  for (const auto& n : personDetectorNames()) known += (known.empty() ? "" : ", ") + n;
+  throw ConfigError("unknown person detector '" + name + "' (known: " + known + ")");
+}
+
+std::string defaultModelPath(const std::string& name) {
+  (void)name;
+  return "";
+}
+
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic) {
+  return makePersonDetector(name, heuristic, LearnedDetectorOptions{});
+}
+
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
+                                                   const LearnedDetectorOptions& learned) {
+  checkPersonDetectorName(name);
+  learned.validate("detector '" + name + "'");
+  if (name == "heuristic") return std::make_unique<HeuristicDetector>(heuristic);
+  // Learned detectors register here: if (name == "x") return makeX(learned);
+  throw ConfigError("person detector '" + name + "' is listed but not built");
+}
+
+}  // namespace laflector::detection
