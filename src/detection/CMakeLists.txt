@@ -1,6 +1,7 @@
 laflector_add_library(detection
   SOURCES clustering.cpp person_detector.cpp detector_factory.cpp detection_pipeline.cpp synthetic_scene.cpp
-          lcm_detection_codec.cpp
-  DEPS laflector::mapping laflector::sensors laflector::site laflector::common laflector::lcm_types Eigen3::Eigen)
+          lcm_detection_codec.cpp cluster_features.cpp trees_detector.cpp
+  DEPS laflector::mapping laflector::sensors laflector::site laflector::common laflector::lcm_types Eigen3::Eigen
+       opencv_core opencv_ml)
 # Where the shipped models of the learned detectors are (defaultModelPath).
 target_compile_definitions(laflector_detection PRIVATE LAFLECTOR_MODEL_DIR="${PROJECT_SOURCE_DIR}/maps/models")

@@ -24,6 +24,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.map_require_free = m.get<bool>("map_require_free", o.map_require_free);
   o.learned.model = m.get<std::string>("model", o.learned.model);
   o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
+  o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
   if (auto b = m.map("background")) o.background = mapping::BackgroundOptions::fromMap(*b);
   if (auto c = m.map("cluster")) {
     ClusterOptions& x = o.cluster;

@@ -45,7 +45,7 @@ struct DetectorOptions {
   LearnedDetectorOptions learned;
 
   /// Keys: detector, use_background, learn_online, map_require_free, model,
-  /// min_score, background: {...}, cluster: {...}, heuristic: {...}; every key
+  /// min_score, leg_centre_offset_m, background: {...}, cluster: {...}, heuristic: {...}; every key
   /// optional, unknown keys are a ConfigError naming the key and file. A
   /// relative `model` path is taken relative to the YAML file's folder.
   static DetectorOptions fromYaml(const std::string& path);

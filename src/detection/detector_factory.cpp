@@ -1,6 +1,9 @@
 // makePersonDetector: the one place that maps a detector name to its class.
+#include <cmath>
+
 #include "common/error.h"
 #include "detection/person_detector.h"
+#include "detection/trees_detector.h"
 
 #ifndef LAFLECTOR_MODEL_DIR
 #define LAFLECTOR_MODEL_DIR "maps/models"
@@ -10,9 +13,10 @@ namespace laflector::detection {
 
 void LearnedDetectorOptions::validate(const std::string& where) const {
   if (!(min_score >= 0.0 && min_score <= 1.0)) throw ConfigError(where + ": min_score must be in [0, 1]");
+  if (!(std::abs(leg_centre_offset_m) <= 0.5)) throw ConfigError(where + ": leg_centre_offset_m must be in [-0.5, 0.5]");
 }
 
-std::vector<std::string> personDetectorNames() { return {"heuristic"}; }
+std::vector<std::string> personDetectorNames() { return {"heuristic", "trees"}; }
 
 void checkPersonDetectorName(const std::string& name) {
   for (const auto& n : personDetectorNames())
@@ -23,7 +27,7 @@ void checkPersonDetectorName(const std::string& name) {
 }
 
 std::string defaultModelPath(const std::string& name) {
-  (void)name;
+  if (name == "trees") return std::string(LAFLECTOR_MODEL_DIR) + "/trees_legs.yml.gz";
   return "";
 }
 
@@ -36,6 +40,7 @@ std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, cons
   checkPersonDetectorName(name);
   learned.validate("detector '" + name + "'");
   if (name == "heuristic") return std::make_unique<HeuristicDetector>(heuristic);
+  if (name == "trees") return std::make_unique<TreesDetector>(learned, heuristic);
   // Learned detectors register here: if (name == "x") return makeX(learned);
   throw ConfigError("person detector '" + name + "' is listed but not built");
 }

@@ -70,6 +70,11 @@ struct LearnedDetectorOptions {
   std::string model;
   /// Detections whose score (person probability) is below this are dropped.
   double min_score = 0.5;
+  /// Leg height: a leg cluster's centroid (the visible arc) lies in front of
+  /// the leg's centre; the part is moved back along the ray by this much [m].
+  /// 0.05: with 0.03 the trees detector's people sat 0.02 m (median) in front
+  /// of the labels on the training half of person_following_outdoor.
+  double leg_centre_offset_m = 0.05;
 
   void validate(const std::string& where) const;
 };

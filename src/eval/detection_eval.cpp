@@ -12,6 +12,7 @@
 #include "common/time.h"
 #include "eval/assignment.h"
 #include "eval/clear_mot.h"
+#include "eval/sequence.h"
 
 namespace laflector::eval {
 namespace {
@@ -50,8 +51,15 @@ DetectionEvalResult evaluateDetections(const std::vector<DetectionSample>& detec
   DetectionEvalResult r;
   // Label frames by stamp.
   std::map<int64_t, std::vector<Point>> frames;
-  for (const LabelSample& l : labels)
-    if (o.label_tag.empty() || l.tag == o.label_tag) frames[l.stamp_ns].push_back(l.p);
+  std::map<int64_t, bool> outside;
+  for (const LabelSample& l : labels) {
+    if (!o.label_tag.empty() && l.tag != o.label_tag) continue;
+    // Frames outside the window still take their scans (so a scan is never
+    // moved to a neighbouring frame), but are not scored.
+    if (l.stamp_ns < o.from_stamp_ns || l.stamp_ns >= o.to_stamp_ns) outside[l.stamp_ns] = true;
+    frames[l.stamp_ns].push_back(l.p);
+  }
+  r.frames_outside_window = static_cast<int64_t>(outside.size());
   std::vector<int64_t> stamps;
   for (const auto& [s, v] : frames) stamps.push_back(s);
 
@@ -90,12 +98,28 @@ DetectionEvalResult evaluateDetections(const std::vector<DetectionSample>& detec
   }
 
   double err_sum = 0.0;
+  Sequence petra_seq;  // label frames with their detections, for computePetra
+  petra_seq.person_ids = {"label"};
   for (const auto& [stamp, raw] : frames) {
+    if (outside.count(stamp)) continue;
     const std::vector<Point> truth = o.per_leg ? raw : mergeLegs(raw, o.merge_legs_within_m, r.merged_pairs);
     static const std::vector<Point> kNone;
     const auto sf = scan_of_frame.find(stamp);
-    const std::vector<Point>& det = sf == scan_of_frame.end() ? kNone : *sf->second.second;
+    const std::vector<Point>& all_det = sf == scan_of_frame.end() ? kNone : *sf->second.second;
     if (sf == scan_of_frame.end()) ++r.frames_without_scan;
+    Frame pf;
+    pf.t_s = static_cast<double>(stamp) * 1e-9;
+    pf.gt.assign(truth.size(), 0);
+    pf.gt_pos = truth;
+    pf.trk_pos = all_det;
+    petra_seq.frames.push_back(std::move(pf));
+    std::vector<Point> det;
+    for (const Point& d : all_det) {
+      bool inside = !std::isfinite(o.region_radius_m);
+      for (const Point& l : raw) inside = inside || distanceM(d, l) <= o.region_radius_m;
+      if (inside) det.push_back(d);
+      else ++r.detections_outside_region;
+    }
     CostMatrix c(static_cast<int>(truth.size()), static_cast<int>(det.size()), std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < truth.size(); ++i)
       for (std::size_t j = 0; j < det.size(); ++j) {
@@ -116,6 +140,10 @@ DetectionEvalResult evaluateDetections(const std::vector<DetectionSample>& detec
   r.recall = r.labels > 0 ? static_cast<double>(r.true_positives) / r.labels : nan;
   r.f1 = (r.detections + r.labels) > 0 ? 2.0 * r.true_positives / (r.detections + r.labels) : nan;
   r.mean_error_m = r.true_positives > 0 ? err_sum / r.true_positives : nan;
+  const PetraResult petra = computePetra(petra_seq, o.petra);
+  r.petra_mean_m = petra.samples > 0 ? petra.mean_m : nan;
+  r.petra_std_m = petra.samples > 0 ? petra.std_m : nan;
+  r.petra_penalised = petra.penalised;
   return r;
 }
 
@@ -136,13 +164,22 @@ std::string detectionJson(const DetectionEvalResult& r, const DetectionEvalOptio
   j["merged_label_pairs"] = r.merged_pairs;
   j["frames_without_scan"] = r.frames_without_scan;
   j["scans_not_scored"] = r.scans_not_scored;
+  j["detections_outside_region"] = r.detections_outside_region;
+  j["frames_outside_window"] = r.frames_outside_window;
+  j["petra_mean_m"] = jsonNumber(r.petra_mean_m);
+  j["petra_std_m"] = jsonNumber(r.petra_std_m);
+  j["petra_penalised"] = r.petra_penalised;
   j["options"] = {{"threshold_m", o.threshold_m},
                   {"time_tolerance_s", o.time_tolerance_s},
                   {"per_leg", o.per_leg},
                   {"merge_legs_within_m", o.merge_legs_within_m},
                   {"min_score", jsonNumber(o.min_score)},
                   {"sensor", o.sensor},
-                  {"label_tag", o.label_tag}};
+                  {"label_tag", o.label_tag},
+                  {"region_radius_m", jsonNumber(o.region_radius_m)},
+                  {"from_stamp_ns", o.from_stamp_ns},
+                  {"to_stamp_ns", o.to_stamp_ns},
+                  {"petra_penalty_m", o.petra.penalty_m}};
   j["inputs"] = {{"detections", det_source}, {"labels", label_source}};
   return j.dump(2) + "\n";
 }
@@ -158,6 +195,11 @@ std::string detectionTable(const DetectionEvalResult& r, const DetectionEvalOpti
   s << "precision " << formatFixed(r.precision) << "  recall " << formatFixed(r.recall) << "  F1 " << formatFixed(r.f1) << "  (TP "
     << r.true_positives << ", FP " << r.false_positives << ", FN " << r.misses << ", mean error "
     << formatFixed(r.mean_error_m) << " m)\n";
+  if (std::isfinite(o.region_radius_m) || r.frames_outside_window)
+    s << "  scored: detections within " << formatFixed(o.region_radius_m, 2) << " m of a label ("
+      << r.detections_outside_region << " outside), " << r.frames_outside_window << " label frames outside the window\n";
+  s << "PeTra error " << formatFixed(r.petra_mean_m) << " +- " << formatFixed(r.petra_std_m) << " m (" << r.petra_penalised
+    << " labels penalised " << formatFixed(o.petra.penalty_m, 1) << " m)\n";
   return s.str();
 }
 

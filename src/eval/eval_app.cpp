@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "eval/csv_io.h"
 #include "eval/detection_eval.h"
+#include "eval/held_apart_split.h"
 #include "eval/plot.h"
 #include "eval/lcm_io.h"
 
@@ -55,6 +56,11 @@ void addEvalFlags(CLI::App& app, EvalAppArgs& a) {
                  "detection mode: merge labels closer than this into one person [m]")
       ->capture_default_str();
   app.add_option("--min-score", a.detection.min_score, "detection mode: drop detections with a lower score");
+  app.add_option("--region-radius-m", a.detection.region_radius_m,
+                 "detection mode: score only detections within this distance of a label of their frame (partial labels)");
+  app.add_option("--held-apart", a.held_apart,
+                 "detection mode: score only the train or test part of the label file's held-apart split (train|test|all)")
+      ->capture_default_str();
   app.add_flag("--exclude-sitting", a.options.gt_filter.exclude_sitting,
                "do not score GT people out of the scan plane (sitting=1 / visible_plane=0)");
   app.add_flag("--fill-empty-frames", a.options.gt_filter.fill_empty_frames,
@@ -101,9 +107,20 @@ int runDetections(const EvalAppArgs& a, std::ostream& out) {
   DetectionEvalOptions o = a.detection;
   o.threshold_m = a.options.match.threshold_m;
   o.time_tolerance_s = a.options.time_tolerance_s;
+  o.petra = a.options.petra;
   const auto det = readDetectionsCsv(a.detections);
   const auto labels = readLabelsCsv(a.labels);
   if (labels.samples.empty()) throw InputError(a.labels + ": no labels to score");
+  const SplitSelection part = parseSplitSelection(a.held_apart);
+  if (part != SplitSelection::kAll) {
+    const HeldApartSplit* split = heldApartSplitFor(a.labels);
+    if (!split) throw ConfigError(a.labels + ": --held-apart: no held-apart split is defined for this label file");
+    std::vector<int64_t> stamps;
+    for (const auto& l : labels.samples) stamps.push_back(l.stamp_ns);
+    const int64_t start = testStartNs(stamps, split->by, split->train_fraction);
+    if (part == SplitSelection::kTest) o.from_stamp_ns = start;
+    else o.to_stamp_ns = start;
+  }
   const DetectionEvalResult r = evaluateDetections(det.samples, labels.samples, o);
   if (!a.quiet) out << detectionTable(r, o);
   if (!a.json.empty()) writeText(a.json, detectionJson(r, o, a.detections, a.labels));

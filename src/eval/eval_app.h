@@ -25,7 +25,10 @@ struct EvalAppArgs {
   std::string track_states = "confirmed";
   bool quiet = false;        ///< no table on stdout
   EvalOptions options;             ///< threshold and time tolerance also serve detection mode
-  DetectionEvalOptions detection;  ///< sensor, label tag, per-leg, merging, min score
+  DetectionEvalOptions detection;  ///< sensor, label tag, per-leg, merging, min score, region
+  /// Detection mode: score only this part of the label file's held-apart
+  /// split (train | test | all; eval/held_apart_split.h).
+  std::string held_apart = "all";
 };
 
 /// Registers every flag of laflector-eval on `app`.

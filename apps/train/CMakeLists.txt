@@ -1,0 +1,1 @@
+laflector_add_app(train SOURCES main.cpp DEPS laflector::training)
