@@ -1,7 +1,8 @@
 // Extraction throughput of the per-sensor pipeline (background classification
 // and learning, clustering, heuristic classification) in scans per second on
 // one core, for 512-, 768- and 1440-beam scans of a room with three people
-// walking. Run: build/bin/bench_detection
+// walking; and the per-scan time of every person detector (BM_Detector/<name>).
+// Run: build/bin/bench_detection
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -19,6 +20,21 @@ struct Setup {
   detection::DetectionPipeline pipe{"bench", site::MountHeight::kLeg};
 };
 
+/// `n` scans of `room` with three people walking, stamps after `t`.
+std::vector<sensors::Scan> peopleScans(const detection::SyntheticScene& room, const detection::SyntheticLidar& lidar,
+                                       std::mt19937& rng, int64_t& t, int n) {
+  std::vector<sensors::Scan> out;
+  for (int k = 0; k < n; ++k) {
+    detection::SyntheticScene scene = room;
+    const double a = k * 0.05;
+    scene.addLegs({2.0 + 1.5 * std::cos(a), 1.5 * std::sin(a)}, a + 1.57);
+    scene.addLegs({5.0, -3.0 + 0.03 * k}, 1.57);
+    scene.addLegs({6.5 - 0.02 * k, 1.0}, 3.14);
+    out.push_back(renderScan(scene, lidar, t += 100'000'000, rng));
+  }
+  return out;
+}
+
 Setup make(int beams, double fov_rad, bool learn_online) {
   detection::SyntheticScene room = detection::SyntheticScene::room(-2, -5, 9, 5);
   room.circles.push_back({{4.0, 2.0}, 0.3});
@@ -29,14 +45,7 @@ Setup make(int beams, double fov_rad, bool learn_online) {
   Setup s{{}, detection::DetectionPipeline("bench", site::MountHeight::kLeg, o)};
   int64_t t = 0;
   for (int k = 0; k < 100; ++k) s.pipe.background()->update(renderScan(room, lidar, t += 100'000'000, rng));
-  for (int k = 0; k < 200; ++k) {
-    detection::SyntheticScene scene = room;
-    const double a = k * 0.05;
-    scene.addLegs({2.0 + 1.5 * std::cos(a), 1.5 * std::sin(a)}, a + 1.57);
-    scene.addLegs({5.0, -3.0 + 0.03 * k}, 1.57);
-    scene.addLegs({6.5 - 0.02 * k, 1.0}, 3.14);
-    s.scans.push_back(renderScan(scene, lidar, t += 100'000'000, rng));
-  }
+  s.scans = peopleScans(room, lidar, rng, t, 200);
   return s;
 }
 
@@ -70,6 +79,47 @@ void BM_PipelineFrozenBackground(benchmark::State& state) {
 BENCHMARK(BM_Pipeline)->Arg(512)->Arg(768)->Arg(1440)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PipelineFrozenBackground)->Arg(512)->Arg(768)->Arg(1440)->Unit(benchmark::kMicrosecond);
 
+/// Per-scan detection time of each person detector (makePersonDetector names,
+/// so a newly registered detector is measured too) on 541-beam 270 deg scans
+/// (the two-laser recording's sensor), three people in the room: without a
+/// background (every return clustered and classified, a moving platform) and
+/// with a frozen one. The whole front end is timed, as a user gets it.
+void BM_Detector(benchmark::State& state, const std::string& name, bool background) {
+  detection::SyntheticScene room = detection::SyntheticScene::room(-2, -5, 9, 5);
+  room.circles.push_back({{4.0, 2.0}, 0.3});
+  detection::SyntheticLidar lidar = detection::SyntheticLidar::make(541, 4.712, 15.0);
+  std::mt19937 rng(5);
+  detection::DetectorOptions o;
+  o.detector = name;
+  o.use_background = background;
+  o.learn_online = false;
+  detection::DetectionPipeline pipe("bench", site::MountHeight::kLeg, o);
+  int64_t t = 0;
+  if (background)
+    for (int k = 0; k < 100; ++k) pipe.background()->update(renderScan(room, lidar, t += 100'000'000, rng));
+  const std::vector<sensors::Scan> scans = peopleScans(room, lidar, rng, t, 100);
+  std::size_t k = 0, detections = 0;
+  for (auto _ : state) {
+    const auto d = pipe.process(scans[k++ % scans.size()]);
+    detections += d.detections.size();
+    benchmark::DoNotOptimize(d);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["detections_per_scan"] =
+      benchmark::Counter(static_cast<double>(detections) / std::max<int64_t>(1, state.iterations()));
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (const std::string& name : detection::personDetectorNames())
+    for (bool background : {false, true})
+      benchmark::RegisterBenchmark(("BM_Detector/" + name + (background ? "/background" : "/no_background")).c_str(),
+                                   [name, background](benchmark::State& st) { BM_Detector(st, name, background); })
+          ->Unit(benchmark::kMicrosecond);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
