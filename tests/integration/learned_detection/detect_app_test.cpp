@@ -54,8 +54,8 @@ TEST(DetectApp, CsvFormatAndExactRows) {
        "1700000000.200000,front_scan,6.0296,1.0091,0.6000\n"},
       {"trees",
        "t,sensor,x,y,score\n"
-       "1700000000.100000,front_scan,2.9961,0.5020,0.8550\n"
-       "1700000000.200000,front_scan,2.9961,0.5020,0.8550\n"}};
+       "1700000000.100000,front_scan,2.9961,0.5020,0.8030\n"
+       "1700000000.200000,front_scan,2.9961,0.5020,0.8030\n"}};
   for (const auto& [detector, want] : expected) {
     const std::string csv = dir + "/" + detector + ".csv";
     const auto r = testing::runCommand(detect("--input " + bag + " --detector " + detector +

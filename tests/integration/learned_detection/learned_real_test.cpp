@@ -47,10 +47,10 @@ TEST(LearnedReal, TreesOnTheHeldApartLegLabels) {
     double min_precision, min_recall;
   };
   // Levels reached by the shipped model (README table), less a small margin.
-  const std::vector<Want> wants = {{true, "front", front, 0.95, 0.96},
-                                   {true, "back", back, 0.94, 0.96},
-                                   {false, "front", front, 0.93, 0.96},
-                                   {false, "back", back, 0.88, 0.96}};
+  const std::vector<Want> wants = {{true, "front", front, 0.96, 0.97},
+                                   {true, "back", back, 0.96, 0.97},
+                                   {false, "front", front, 0.93, 0.97},
+                                   {false, "back", back, 0.90, 0.97}};
   std::string csv_bg = detectCsv(dir, bag, "trees", true), csv_nobg = detectCsv(dir, bag, "trees", false);
   for (const Want& w : wants) {
     const Figures f = evalCsv(w.background ? csv_bg : csv_nobg, w.labels,
