@@ -108,15 +108,18 @@ TEST(ViewTest, AppRendersVideoAndSnapshotsWithTracksFromCsv) {
 
 TEST(ViewTest, WindowUnderXvfbShowsTheFrame) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros2/counting_example2");
-  if (testing::runCommand("command -v xvfb-run && command -v xwd").exit_code != 0)
-    GTEST_SKIP() << "xvfb-run or xwd (x11-apps) missing";
+  if (testing::runCommand("command -v xvfb-run && command -v xwd && command -v xdotool").exit_code != 0)
+    GTEST_SKIP() << "xvfb-run, xwd (x11-apps) or xdotool missing";
   const std::string dir = testing::makeTempDir("view_window");
   const std::string site = writeSite(dir);
-  // The app shows the window; while it is up, xwd dumps the X screen.
+  // The app shows the window; once it is mapped (xdotool waits for it, however
+  // long loading takes on a busy machine) and has drawn for a second, xwd
+  // dumps the X screen. 80 frames at 10 fps keep the window up for 8 s.
   const std::string cmd = "xvfb-run -a -s '-screen 0 1920x1080x24' bash -c '" + testing::binDir() +
                           "/laflector-view --site " + site + " --input " + bag +
-                          " --window --start 6 --speed 0.0001 --exit-after-frames 40 --screenshot " + dir +
-                          "/shown.png & sleep 4; xwd -root -silent > " + dir + "/screen.xwd; wait'";
+                          " --window --start 6 --speed 0.0001 --exit-after-frames 80 --screenshot " + dir +
+                          "/shown.png & timeout 60 xdotool search --sync --name laflector-view > /dev/null; sleep 1; "
+                          "xwd -root -silent > " + dir + "/screen.xwd; wait'";
   const auto r = testing::runCommand(cmd, 90);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const cv::Mat shown = cv::imread(dir + "/shown.png");
