@@ -246,7 +246,7 @@ struct Tracker::Impl {
       }
       const double speed = t.filter->mean().tail<2>().norm();
       if (occupied && !free && t.established() && speed < L.stationary_speed_mps &&
-          t.seen_speed_mps < L.stationary_speed_mps) {
+          t.seen_speed_mps < L.stationary_speed_mps && t.travel_m >= L.hold_min_travel_m) {
         // Standing person the detector no longer reports: hold it in place.
         t.last_occupied_ns = t_ns;
         const double hs = L.hold_sigma_m;

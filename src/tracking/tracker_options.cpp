@@ -73,6 +73,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.max_unseen_visible_s = m->get("max_unseen_visible_s", l.max_unseen_visible_s);
     l.max_unseen_occluded_s = m->get("max_unseen_occluded_s", l.max_unseen_occluded_s);
     l.max_hold_stationary_s = m->get("max_hold_stationary_s", l.max_hold_stationary_s);
+    l.hold_min_travel_m = m->get("hold_min_travel_m", l.hold_min_travel_m);
     l.stationary_speed_mps = m->get("stationary_speed_mps", l.stationary_speed_mps);
     l.hold_sigma_m = m->get("hold_sigma_m", l.hold_sigma_m);
     l.max_position_sigma_m = m->get("max_position_sigma_m", l.max_position_sigma_m);
@@ -91,6 +92,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     positive(l.max_unseen_visible_s, "max_unseen_visible_s", m->where());
     positive(l.max_unseen_occluded_s, "max_unseen_occluded_s", m->where());
     nonNegative(l.max_hold_stationary_s, "max_hold_stationary_s", m->where());
+    nonNegative(l.hold_min_travel_m, "hold_min_travel_m", m->where());
     positive(l.max_position_sigma_m, "max_position_sigma_m", m->where());
     nonNegative(l.duplicate_distance_m, "duplicate_distance_m", m->where());
     nonNegative(l.birth_exclusion_m, "birth_exclusion_m", m->where());
@@ -131,6 +133,7 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  max_unseen_visible_s: " << l.max_unseen_visible_s << "\n"
     << "  max_unseen_occluded_s: " << l.max_unseen_occluded_s << "\n"
     << "  max_hold_stationary_s: " << l.max_hold_stationary_s << "\n"
+    << "  hold_min_travel_m: " << l.hold_min_travel_m << "\n"
     << "  stationary_speed_mps: " << l.stationary_speed_mps << "\n"
     << "  hold_sigma_m: " << l.hold_sigma_m << "\n"
     << "  max_position_sigma_m: " << l.max_position_sigma_m << "\n"
