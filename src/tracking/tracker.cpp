@@ -108,6 +108,26 @@ struct Tracker::Impl {
     return c;
   }
 
+  /// A track lost for a while (coasting) is not re-acquired on a detection
+  /// right beside another track seen just now (closer to it than
+  /// birth_exclusion_m and than to the lost track): that detection is the
+  /// other person's second leg or something next to them, and the lost
+  /// identity would jump onto them.
+  bool reacquiresBesideOther(int track_index, const Eigen::Vector2d& z, int64_t t_ns) const {
+    const auto& L = opt.lifecycle;
+    const Track& t = tracks[track_index];
+    if (seconds(t_ns - t.last_seen_ns) <= L.coast_after_s) return false;
+    const double d_own = (t.filter->mean().head<2>() - z).norm();
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+      const Track& u = tracks[k];
+      if (static_cast<int>(k) == track_index || !u.established()) continue;
+      if (seconds(t_ns - u.last_seen_ns) > L.coast_after_s) continue;
+      const double d = (u.filter->mean().head<2>() - z).norm();
+      if (d < L.birth_exclusion_m && d < d_own) return true;
+    }
+    return false;
+  }
+
   void applyHit(Track& t, const Measurement& m, const Eigen::Matrix2d& R, int64_t stamp) {
     t.filter->update(m.z_m, R);
     t.filter->clampSpeed(opt.motion.max_speed_mps);
@@ -217,6 +237,7 @@ struct Tracker::Impl {
         const std::vector<int> a = solveAssignment(costs(rows, cols, ms, Rs));
         for (std::size_t i = 0; i < rows.size(); ++i) {
           if (a[i] < 0) continue;
+          if (reacquiresBesideOther(rows[i], ms[cols[a[i]]].z_m, t_ns)) continue;
           track_to_meas[rows[i]] = cols[a[i]];
           meas_used[cols[a[i]]] = 1;
         }
