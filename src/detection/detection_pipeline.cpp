@@ -52,6 +52,25 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
     x.min_likelihood = h->get<double>("min_likelihood", x.min_likelihood);
     h->finish();
   }
+  if (auto c = m.map("cnn")) {
+    CnnOptions& x = o.cnn;
+    x.threshold = c->get<double>("threshold", x.threshold);
+    x.min_blob_px = c->get<int>("min_blob_px", x.min_blob_px);
+    x.leg_pair_max_m = c->get<double>("leg_pair_max_m", x.leg_pair_max_m);
+    x.single_leg_factor = c->get<double>("single_leg_factor", x.single_leg_factor);
+    x.draw_whole_scan = c->get<bool>("draw_whole_scan", x.draw_whole_scan);
+    x.threads = c->get<int>("threads", x.threads);
+    if (auto i = c->map("image")) {
+      OccupancyImageOptions& y = x.image;
+      y.resolution_m = i->get<double>("resolution_m", y.resolution_m);
+      y.width_px = i->get<int>("width_px", y.width_px);
+      y.height_px = i->get<int>("height_px", y.height_px);
+      y.window = imageWindowFromString(i->get<std::string>("window", imageWindowName(y.window)), i->where());
+      y.forward_margin_m = i->get<double>("forward_margin_m", y.forward_margin_m);
+      i->finish();
+    }
+    c->finish();
+  }
   m.finish();
   o.validate(m.where());
   return o;
@@ -62,6 +81,7 @@ void DetectorOptions::validate(const std::string& where) const {
   cluster.validate(where + ": cluster");
   heuristic.validate(where + ": heuristic");
   learned.validate(where);
+  cnn.validate(where + ": cnn");
   checkPersonDetectorName(detector);  // ConfigError listing the known names
 }
 
@@ -69,7 +89,7 @@ DetectionPipeline::DetectionPipeline(std::string sensor, site::MountHeight mount
     : sensor_(std::move(sensor)), mount_(mount), options_(std::move(options)) {
   options_.validate("DetectorOptions for sensor '" + sensor_ + "'");
   if (options_.use_background) background_ = std::make_unique<mapping::BackgroundModel>(options_.background);
-  detector_ = makePersonDetector(options_.detector, options_.heuristic, options_.learned);
+  detector_ = makePersonDetector(options_.detector, options_.heuristic, options_.learned, options_.cnn);
 }
 
 DetectionPipeline::~DetectionPipeline() = default;

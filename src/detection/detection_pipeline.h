@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "detection/clustering.h"
+#include "detection/cnn_options.h"
 #include "detection/detection.h"
 #include "detection/person_detector.h"
 #include "geometry/pose2.h"
@@ -27,7 +28,7 @@ class StrictMap;
 namespace laflector::detection {
 
 struct DetectorOptions {
-  /// Person detector by name (makePersonDetector): "heuristic", "trees".
+  /// Person detector by name (makePersonDetector): "heuristic", "trees", "cnn".
   std::string detector = "heuristic";
   /// Compare with a per-beam background model; false = every valid return
   /// is clustered and handed to the detector (a sensor on a moving platform,
@@ -43,11 +44,14 @@ struct DetectorOptions {
   HeuristicOptions heuristic;
   /// Learned detectors: model file (empty = the shipped one) and min_score.
   LearnedDetectorOptions learned;
+  /// The "cnn" detector: threshold, leg pairing, image window.
+  CnnOptions cnn;
 
   /// Keys: detector, use_background, learn_online, map_require_free, model,
-  /// min_score, leg_centre_offset_m, background: {...}, cluster: {...}, heuristic: {...}; every key
-  /// optional, unknown keys are a ConfigError naming the key and file. A
-  /// relative `model` path is taken relative to the YAML file's folder.
+  /// min_score, leg_centre_offset_m, background: {...}, cluster: {...}, heuristic: {...},
+  /// cnn: {..., image: {...}}; every key optional, unknown keys are a
+  /// ConfigError naming the key and file. A relative `model` path is taken
+  /// relative to the YAML file's folder.
   static DetectorOptions fromYaml(const std::string& path);
   static DetectorOptions fromMap(StrictMap& m);
   void validate(const std::string& where) const;

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "detection/cnn_detector.h"
 #include "detection/person_detector.h"
 #include "detection/trees_detector.h"
 
@@ -16,7 +17,7 @@ void LearnedDetectorOptions::validate(const std::string& where) const {
   if (!(std::abs(leg_centre_offset_m) <= 0.5)) throw ConfigError(where + ": leg_centre_offset_m must be in [-0.5, 0.5]");
 }
 
-std::vector<std::string> personDetectorNames() { return {"heuristic", "trees"}; }
+std::vector<std::string> personDetectorNames() { return {"heuristic", "trees", "cnn"}; }
 
 void checkPersonDetectorName(const std::string& name) {
   for (const auto& n : personDetectorNames())
@@ -27,7 +28,8 @@ void checkPersonDetectorName(const std::string& name) {
 }
 
 std::string defaultModelPath(const std::string& name) {
-  if (name == "trees") return std::string(LAFLECTOR_MODEL_DIR) + "/trees_legs.yml.gz";
+  if (name == "trees") return std::make_unique<TreesDetector>(learned, heuristic);
+  if (name == "cnn") return std::make_unique<CnnDetector>(cnn, learned);
   return "";
 }
 
@@ -37,11 +39,17 @@ std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, cons
 
 std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
                                                    const LearnedDetectorOptions& learned) {
+  return makePersonDetector(name, heuristic, learned, CnnOptions{});
+}
+
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
+                                                   const LearnedDetectorOptions& learned, const CnnOptions& cnn) {
   checkPersonDetectorName(name);
   learned.validate("detector '" + name + "'");
   if (name == "heuristic") return std::make_unique<HeuristicDetector>(heuristic);
   if (name == "trees") return std::make_unique<TreesDetector>(learned, heuristic);
   // Learned detectors register here: if (name == "x") return makeX(learned);
+  if (name == "cnn") return std::make_unique<CnnDetector>(cnn, learned);
   throw ConfigError("person detector '" + name + "' is listed but not built");
 }
 

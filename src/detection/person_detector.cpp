@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "detection/leg_pairing.h"
 
 namespace laflector::detection {
 
@@ -113,34 +114,22 @@ std::vector<Detection> HeuristicDetector::detect(const std::vector<Cluster>& clu
       legs.push_back({k, l, centre});
     }
   }
-  struct Pair {
-    double d;
-    std::size_t a, b;
-  };
-  std::vector<Pair> pairs;
-  for (std::size_t a = 0; a < legs.size(); ++a) {
-    for (std::size_t b = a + 1; b < legs.size(); ++b) {
-      const double d = (legs[a].centre - legs[b].centre).norm();
-      if (d <= options_.leg_pair_max_m) pairs.push_back({d, a, b});
-    }
-  }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
-  std::vector<bool> used(legs.size(), false);
-  for (const Pair& p : pairs) {
-    if (used[p.a] || used[p.b]) continue;
-    used[p.a] = used[p.b] = true;
-    const Cluster& ca = clusters[legs[p.a].cluster];
-    const Cluster& cb = clusters[legs[p.b].cluster];
+  std::vector<Eigen::Vector2d> centres;
+  for (const Leg& leg : legs) centres.push_back(leg.centre);
+  std::vector<bool> used;
+  for (const auto& [a, b] : pairClosest(centres, options_.leg_pair_max_m, used)) {
+    const Cluster& ca = clusters[legs[a].cluster];
+    const Cluster& cb = clusters[legs[b].cluster];
     Detection d;
-    d.position_m = 0.5 * (legs[p.a].centre + legs[p.b].centre);
-    const Eigen::Vector2d half = 0.5 * (legs[p.a].centre - legs[p.b].centre);
+    d.position_m = 0.5 * (legs[a].centre + legs[b].centre);
+    const Eigen::Vector2d half = 0.5 * (legs[a].centre - legs[b].centre);
     // Mean of two estimates plus the spread between them (the centre is
     // between the legs, known to about half their distance).
     d.covariance = 0.25 * (ca.covariance + cb.covariance) + half * half.transpose();
     d.width_m = std::max({(ca.points.front() - cb.points.back()).norm(), (cb.points.front() - ca.points.back()).norm(),
                           ca.width_m, cb.width_m});
     d.npoints = ca.npoints() + cb.npoints();
-    d.likelihood = std::clamp(0.5 * (legs[p.a].score + legs[p.b].score), 0.0, 1.0);
+    d.likelihood = std::clamp(0.5 * (legs[a].score + legs[b].score), 0.0, 1.0);
     out.push_back(d);
   }
   for (std::size_t k = 0; k < legs.size(); ++k) {

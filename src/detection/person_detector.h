@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "detection/clustering.h"
+#include "detection/cnn_options.h"
 #include "detection/detection.h"
 #include "sensors/scan.h"
 #include "site/site.h"
@@ -108,12 +109,15 @@ class HeuristicDetector : public PersonDetector {
   HeuristicOptions options_;
 };
 
-/// "heuristic" -> HeuristicDetector, "trees" -> RTreesDetector (model from
-/// `learned`); an unknown name is a ConfigError that lists the known ones.
-/// Defined in detector_factory.cpp.
+/// "heuristic" -> HeuristicDetector, "trees" -> RTreesDetector, "cnn" ->
+/// CnnDetector (models from `learned`; a missing or unreadable model is a
+/// ConfigError naming it); an unknown name is a ConfigError that lists the
+/// known ones. Defined in detector_factory.cpp.
 std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic = {});
 std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
                                                    const LearnedDetectorOptions& learned);
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
+                                                   const LearnedDetectorOptions& learned, const CnnOptions& cnn);
 std::vector<std::string> personDetectorNames();
 /// Throws the ConfigError of makePersonDetector for an unknown name (loads nothing).
 void checkPersonDetectorName(const std::string& name);

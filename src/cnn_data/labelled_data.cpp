@@ -1,0 +1,138 @@
+#include "cnn_data/labelled_data.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "common/error.h"
+#include "eval/csv_io.h"
+#include "eval/detection_eval.h"
+#include "sensors/scan_source.h"
+
+namespace laflector::cnn_data {
+
+namespace {
+constexpr int64_t kStampTolerance_ns = 2'000'000;
+
+std::string requireFile(const std::string& data_dir, const std::string& rel) {
+  const std::string p = data_dir + "/" + rel;
+  if (!std::filesystem::exists(p)) throw InputError("labelled data: '" + p + "' not found");
+  return p;
+}
+
+void addLabels(LabelledRecording& rec, const std::string& path, const std::string& sensor) {
+  const auto r = eval::readLabelsCsv(path);
+  if (r.samples.empty()) throw InputError("labelled data: no labels in '" + path + "'");
+  for (const auto& l : r.samples) rec.labels[sensor][l.stamp_ns].push_back({l.p.x_m, l.p.y_m});
+  rec.label_files.push_back(path);
+}
+
+std::vector<int64_t> allStamps(const LabelledRecording& rec) {
+  std::vector<int64_t> out;
+  for (const auto& [sensor, m] : rec.labels) {
+    for (const auto& kv : m) out.push_back(kv.first);
+  }
+  return out;
+}
+}  // namespace
+
+const std::vector<Eigen::Vector2d>* LabelledRecording::labelsOf(const sensors::Scan& scan) const {
+  for (const std::string& key : {scan.sensor, std::string()}) {
+    const auto it = labels.find(key);
+    if (it == labels.end()) continue;
+    const auto& m = it->second;
+    auto j = m.lower_bound(scan.header_stamp_ns - kStampTolerance_ns);
+    if (j != m.end() && std::abs(j->first - scan.header_stamp_ns) <= kStampTolerance_ns) return &j->second;
+  }
+  return nullptr;
+}
+
+LabelledRecording twoLasersWalkers(const std::string& data_dir) {
+  LabelledRecording rec;
+  rec.name = "two_lasers_walkers";
+  rec.recording = requireFile(data_dir, "ros1/two_lasers_walkers.bag");
+  addLabels(rec, requireFile(data_dir, "labels/two_lasers_walkers_front_legs.csv"), "front_laser_link");
+  addLabels(rec, requireFile(data_dir, "labels/two_lasers_walkers_back_legs.csv"), "back_laser_link");
+  rec.split = splitLabelledSpan(allStamps(rec), 0.6);
+  return rec;
+}
+
+LabelledRecording personFollowingOutdoor(const std::string& data_dir) {
+  LabelledRecording rec;
+  rec.name = "person_following_outdoor";
+  rec.person_labels = true;
+  rec.recording = requireFile(data_dir, "ros1/person_following_outdoor.bag.zip");
+  // Label stamps are the scans' header stamps (130 s behind bag time).
+  addLabels(rec, requireFile(data_dir, "labels/person_following_outdoor_gt.csv"), "");
+  rec.split = splitLabelledScans(allStamps(rec), 0.5);
+  return rec;
+}
+
+std::vector<sensors::Scan> readScans(const std::string& path) {
+  sensors::SourceOptions o;
+  o.quiet = true;
+  auto src = sensors::openRecording(path, o);
+  std::vector<sensors::Scan> out;
+  sensors::Scan s;
+  while (src->next(s)) out.push_back(s);
+  return out;
+}
+
+HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<sensors::Scan>& scans,
+                               const detection::DetectorOptions& options, int test_stride) {
+  std::map<std::string, detection::DetectionPipeline> pipes;
+  std::vector<eval::DetectionSample> dets;
+  std::vector<eval::LabelSample> labels;
+  HeldOutFigures f;
+  double petra_sum = 0, petra_sq = 0, seconds = 0;
+  int64_t petra_n = 0, detected = 0, with_any = 0, processed = 0, test_seen = 0;
+  for (const auto& s : scans) {
+    const auto* l = rec.labelsOf(s);
+    const bool scored = l && !rec.split.isTrain(s.header_stamp_ns) && test_seen++ % std::max(1, test_stride) == 0;
+    if (!scored && !options.use_background) continue;
+    auto it = pipes.find(s.sensor);
+    if (it == pipes.end()) it = pipes.emplace(s.sensor, detection::DetectionPipeline(s.sensor, site::MountHeight::kLeg, options)).first;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto out = it->second.process(s);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++processed;
+    if (!scored) continue;
+    ++f.scans;
+    const double t = static_cast<double>(s.header_stamp_ns) * 1e-9;
+    for (const auto& d : out.detections) dets.push_back({t, s.sensor, {d.position_m.x(), d.position_m.y()}, d.likelihood});
+    for (const auto& p : *l) labels.push_back({s.header_stamp_ns, s.sensor, {p.x(), p.y()}});
+    with_any += !out.detections.empty();
+    if (rec.person_labels) {
+      for (const auto& p : *l) {
+        double best = 5.6;
+        for (const auto& d : out.detections) best = std::min(best, (d.position_m - p).norm());
+        petra_sum += best, petra_sq += best * best, ++petra_n;
+        detected += best <= 0.5;
+      }
+    }
+  }
+  // Per sensor, so that two lasers with equal stamps are not one frame.
+  int64_t tp = 0, fp = 0, fn = 0;
+  for (const auto& [sensor, pipe] : pipes) {
+    eval::DetectionEvalOptions eo;
+    eo.sensor = sensor;
+    eo.label_tag = sensor;
+    eo.per_leg = false;
+    std::vector<eval::DetectionSample> ds;
+    for (const auto& d : dets) if (d.sensor == sensor) ds.push_back(d);
+    const auto r = eval::evaluateDetections(ds, labels, eo);
+    tp += r.true_positives, fp += r.false_positives, fn += r.misses, f.labels += r.labels;
+  }
+  f.precision = tp + fp ? static_cast<double>(tp) / (tp + fp) : NAN;
+  f.recall = tp + fn ? static_cast<double>(tp) / (tp + fn) : NAN;
+  f.f1 = 2 * f.precision * f.recall / (f.precision + f.recall);
+  f.petra_mean_m = petra_n ? petra_sum / petra_n : NAN;
+  f.petra_std_m = petra_n ? std::sqrt(std::max(0.0, petra_sq / petra_n - f.petra_mean_m * f.petra_mean_m)) : NAN;
+  f.detected_fraction = petra_n ? static_cast<double>(detected) / petra_n : NAN;
+  f.any_detection_fraction = f.scans ? static_cast<double>(with_any) / f.scans : NAN;
+  f.ms_per_scan = processed ? 1e3 * seconds / processed : 0;
+  return f;
+}
+
+}  // namespace laflector::cnn_data
