@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 
 #include "common/error.h"
 #include "eval/csv_io.h"
 #include "eval/detection_eval.h"
+#include "eval/held_apart_split.h"
 #include "sensors/scan_source.h"
 
 namespace laflector::cnn_data {
@@ -21,21 +23,27 @@ std::string requireFile(const std::string& data_dir, const std::string& rel) {
   return p;
 }
 
+/// Labels of one file for one sensor key, and that file's held-apart split.
 void addLabels(LabelledRecording& rec, const std::string& path, const std::string& sensor) {
   const auto r = eval::readLabelsCsv(path);
   if (r.samples.empty()) throw InputError("labelled data: no labels in '" + path + "'");
-  for (const auto& l : r.samples) rec.labels[sensor][l.stamp_ns].push_back({l.p.x_m, l.p.y_m});
+  const eval::HeldApartSplit* split = eval::heldApartSplitFor(path);
+  if (!split) throw InputError("labelled data: '" + path + "' has no held-apart split");
+  std::vector<int64_t> stamps;
+  for (const auto& l : r.samples) {
+    rec.labels[sensor][l.stamp_ns].push_back({l.p.x_m, l.p.y_m});
+    stamps.push_back(l.stamp_ns);
+  }
+  rec.test_start_ns[sensor] = eval::testStartNs(stamps, split->by, split->train_fraction);
   rec.label_files.push_back(path);
 }
-
-std::vector<int64_t> allStamps(const LabelledRecording& rec) {
-  std::vector<int64_t> out;
-  for (const auto& [sensor, m] : rec.labels) {
-    for (const auto& kv : m) out.push_back(kv.first);
-  }
-  return out;
-}
 }  // namespace
+
+bool LabelledRecording::isTrain(const sensors::Scan& scan) const {
+  auto it = test_start_ns.find(scan.sensor);
+  if (it == test_start_ns.end()) it = test_start_ns.find("");
+  return it != test_start_ns.end() && eval::splitPartOf(scan.header_stamp_ns, it->second) == eval::SplitPart::kTrain;
+}
 
 const std::vector<Eigen::Vector2d>* LabelledRecording::labelsOf(const sensors::Scan& scan) const {
   for (const std::string& key : {scan.sensor, std::string()}) {
@@ -54,7 +62,6 @@ LabelledRecording twoLasersWalkers(const std::string& data_dir) {
   rec.recording = requireFile(data_dir, "ros1/two_lasers_walkers.bag");
   addLabels(rec, requireFile(data_dir, "labels/two_lasers_walkers_front_legs.csv"), "front_laser_link");
   addLabels(rec, requireFile(data_dir, "labels/two_lasers_walkers_back_legs.csv"), "back_laser_link");
-  rec.split = splitLabelledSpan(allStamps(rec), 0.6);
   return rec;
 }
 
@@ -65,7 +72,6 @@ LabelledRecording personFollowingOutdoor(const std::string& data_dir) {
   rec.recording = requireFile(data_dir, "ros1/person_following_outdoor.bag.zip");
   // Label stamps are the scans' header stamps (130 s behind bag time).
   addLabels(rec, requireFile(data_dir, "labels/person_following_outdoor_gt.csv"), "");
-  rec.split = splitLabelledScans(allStamps(rec), 0.5);
   return rec;
 }
 
@@ -80,16 +86,16 @@ std::vector<sensors::Scan> readScans(const std::string& path) {
 }
 
 HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<sensors::Scan>& scans,
-                               const detection::DetectorOptions& options, int test_stride) {
+                               const detection::DetectorOptions& options, int test_stride, bool train_part) {
   std::map<std::string, detection::DetectionPipeline> pipes;
   std::vector<eval::DetectionSample> dets;
   std::vector<eval::LabelSample> labels;
   HeldOutFigures f;
-  double petra_sum = 0, petra_sq = 0, seconds = 0;
+  double petra_sum = 0, petra_sq = 0, seconds = 0, radial = 0, lateral = 0;
   int64_t petra_n = 0, detected = 0, with_any = 0, processed = 0, test_seen = 0;
   for (const auto& s : scans) {
     const auto* l = rec.labelsOf(s);
-    const bool scored = l && !rec.split.isTrain(s.header_stamp_ns) && test_seen++ % std::max(1, test_stride) == 0;
+    const bool scored = l && rec.isTrain(s) == train_part && test_seen++ % std::max(1, test_stride) == 0;
     if (!scored && !options.use_background) continue;
     auto it = pipes.find(s.sensor);
     if (it == pipes.end()) it = pipes.emplace(s.sensor, detection::DetectionPipeline(s.sensor, site::MountHeight::kLeg, options)).first;
@@ -106,9 +112,17 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
     if (rec.person_labels) {
       for (const auto& p : *l) {
         double best = 5.6;
-        for (const auto& d : out.detections) best = std::min(best, (d.position_m - p).norm());
+        Eigen::Vector2d nearest = p;
+        for (const auto& d : out.detections) {
+          const double e = (d.position_m - p).norm();
+          if (e < best) best = e, nearest = d.position_m;
+        }
         petra_sum += best, petra_sq += best * best, ++petra_n;
-        detected += best <= 0.5;
+        if (best <= 0.5) {
+          ++detected;
+          const Eigen::Vector2d ray = p.normalized(), side(-ray.y(), ray.x());
+          radial += (nearest - p).dot(ray), lateral += (nearest - p).dot(side);
+        }
       }
     }
   }
@@ -130,9 +144,28 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
   f.petra_mean_m = petra_n ? petra_sum / petra_n : NAN;
   f.petra_std_m = petra_n ? std::sqrt(std::max(0.0, petra_sq / petra_n - f.petra_mean_m * f.petra_mean_m)) : NAN;
   f.detected_fraction = petra_n ? static_cast<double>(detected) / petra_n : NAN;
+  f.mean_radial_error_m = detected ? radial / detected : NAN;
+  f.mean_lateral_error_m = detected ? lateral / detected : NAN;
   f.any_detection_fraction = f.scans ? static_cast<double>(with_any) / f.scans : NAN;
   f.ms_per_scan = processed ? 1e3 * seconds / processed : 0;
   return f;
+}
+
+std::string heldOutReport(const std::string& data_dir, const detection::DetectorOptions& options, int stride,
+                          bool train_part) {
+  std::string out;
+  for (const auto& rec : {personFollowingOutdoor(data_dir), twoLasersWalkers(data_dir)}) {
+    const HeldOutFigures f = evaluateHeldOut(rec, readScans(rec.recording), options, stride, train_part);
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s %s part (every %d): %lld scans, P %.3f R %.3f F1 %.3f; PeTra %.3f +- %.3f m, detected %.1f %%, "
+                  "radial %+.3f m, lateral %+.3f m; %.2f ms/scan\n",
+                  rec.name.c_str(), train_part ? "train" : "test", stride, static_cast<long long>(f.scans), f.precision,
+                  f.recall, f.f1, f.petra_mean_m, f.petra_std_m, 100 * f.detected_fraction, f.mean_radial_error_m,
+                  f.mean_lateral_error_m, f.ms_per_scan);
+    out += line;
+  }
+  return out;
 }
 
 }  // namespace laflector::cnn_data

@@ -1,7 +1,8 @@
 #pragma once
-/// @file The labelled real recordings of ../shared/data as the learned
-/// detectors use them: scans, labels tied to scans by header stamp, and the
-/// held-apart split; and the figures a detector reaches on their test part.
+/// @file The labelled real recordings of ../shared/data as the CNN detector
+/// uses them: scans, labels tied to scans by header stamp, the held-apart
+/// split of eval/held_apart_split.h (per label file), and the figures a
+/// detector reaches on their test part.
 
 #include <cstdint>
 #include <map>
@@ -10,7 +11,6 @@
 
 #include <Eigen/Core>
 
-#include "cnn_data/training_split.h"
 #include "detection/detection_pipeline.h"
 #include "sensors/scan.h"
 
@@ -25,7 +25,11 @@ struct LabelledRecording {
   /// sensor -> header stamp -> label positions (sensor frame) [m]; sensor ""
   /// applies to every sensor of the recording.
   std::map<std::string, std::map<int64_t, std::vector<Eigen::Vector2d>>> labels;
-  TimeSplit split;
+  /// sensor key (as in labels) -> first stamp of the test part (eval::testStartNs).
+  std::map<std::string, int64_t> test_start_ns;
+
+  /// Whether a labelled scan is in the training part.
+  bool isTrain(const sensors::Scan& scan) const;
 
   /// Labels of this scan (header stamp within 2 ms), nullptr when unlabelled.
   const std::vector<Eigen::Vector2d>* labelsOf(const sensors::Scan& scan) const;
@@ -47,14 +51,24 @@ struct HeldOutFigures {
   double petra_mean_m = 0, petra_std_m = 0;  ///< nearest detection per label, capped at 5.6 m
   double detected_fraction = 0; ///< labels with a detection within 0.5 m
   double any_detection_fraction = 0;  ///< labelled scans with at least one detection
+  /// Person labels: mean of (detection range - label range) and of the
+  /// sideways offset over nearest detections within 0.5 m [m].
+  double mean_radial_error_m = 0, mean_lateral_error_m = 0;
   double ms_per_scan = 0;       ///< wall time of DetectionPipeline::process
 };
 
 /// Runs a DetectionPipeline per sensor over the recording and scores every
-/// test_stride-th labelled test scan. With a background model every scan is
+/// test_stride-th labelled scan of the test part (train_part: of the training
+/// part, for tuning). With a background model every scan is
 /// processed (learnt online as the options say); without one only the
 /// scored scans (nothing carries over between scans).
 HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<sensors::Scan>& scans,
-                               const detection::DetectorOptions& options, int test_stride = 1);
+                               const detection::DetectorOptions& options, int test_stride = 1,
+                               bool train_part = false);
+
+/// One line per labelled recording (person_following_outdoor,
+/// two_lasers_walkers) with evaluateHeldOut's figures for these options.
+std::string heldOutReport(const std::string& data_dir, const detection::DetectorOptions& options, int stride,
+                          bool train_part);
 
 }  // namespace laflector::cnn_data

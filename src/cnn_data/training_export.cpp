@@ -102,7 +102,7 @@ void exportRecording(const LabelledRecording& rec, const ExportOptions& o, Write
     detection::ImageGeometry g;
     const cv::Mat input = detection::cnnInputImage(clusters, ctx, o.cnn, g);
     const cv::Mat target = detection::renderDiscs(legs, o.leg_radius_m, g);
-    w.add(input, target, rec.name, s.sensor, s.header_stamp_ns, rec.split.isTrain(s.header_stamp_ns), legs.size(), g);
+    w.add(input, target, rec.name, s.sensor, s.header_stamp_ns, rec.isTrain(s), legs.size(), g);
   }
 }
 

@@ -20,6 +20,7 @@ void CnnOptions::validate(const std::string& where) const {
   if (!(leg_pair_max_m > 0)) fail("leg_pair_max_m must be > 0");
   if (!(single_leg_factor >= 0 && single_leg_factor <= 1)) fail("single_leg_factor must be in [0, 1]");
   if (threads < 0 || threads > 64) fail("threads must be in [0, 64]");
+  if (!(std::abs(center_offset_m) <= 0.5)) fail("center_offset_m must be in [-0.5, 0.5] m");
   image.validate(where + ": image");
 }
 
@@ -133,6 +134,10 @@ std::vector<Detection> CnnDetector::people(const std::vector<LegBlob>& legs) con
     d.npoints = legs[k].occupied_px;
     d.likelihood = std::clamp(legs[k].score * options_.single_leg_factor, 0.0, 1.0);
     if (d.likelihood >= learned_.min_score) out.push_back(d);
+  }
+  for (Detection& d : out) {
+    const double r = d.position_m.norm();
+    if (r > 1e-9) d.position_m *= (r + options_.center_offset_m) / r;
   }
   return out;
 }

@@ -39,6 +39,11 @@ struct CnnOptions {
   /// Likelihood factor of a blob without a partner (one leg occluded, or
   /// both legs in one blob).
   double single_leg_factor = 0.6;
+  /// Each person is moved back along the ray from the sensor by this much:
+  /// the legs' visible fronts are seen, the body centre lies behind them; 0.03
+  /// m is the mean radial offset measured on the training part of
+  /// person_following_outdoor with 0 (-0.027 m) [m].
+  double center_offset_m = 0.03;
   /// true: draw every return of the scan; false: the returns the front end
   /// kept (DetectorContext::kept_beams: the foreground with a background
   /// model, every return without one).

@@ -59,6 +59,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
     x.leg_pair_max_m = c->get<double>("leg_pair_max_m", x.leg_pair_max_m);
     x.single_leg_factor = c->get<double>("single_leg_factor", x.single_leg_factor);
     x.draw_whole_scan = c->get<bool>("draw_whole_scan", x.draw_whole_scan);
+    x.center_offset_m = c->get<double>("center_offset_m", x.center_offset_m);
     x.threads = c->get<int>("threads", x.threads);
     if (auto i = c->map("image")) {
       OccupancyImageOptions& y = x.image;

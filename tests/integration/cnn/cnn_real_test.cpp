@@ -5,8 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "cnn_data/labelled_data.h"
+#include "cnn_data/training_export.h"
+#include "detection/cnn_detector.h"
 #include "testing/test_util.h"
 
 namespace laflector::cnn_data {
@@ -55,6 +59,59 @@ TEST(CnnReal, TwoLaserTestPartPrecisionRecall) {
   EXPECT_GT(cnn.scans, 300);
   EXPECT_GE(cnn.recall, 0.80);
   EXPECT_GE(cnn.precision, 0.30);  // the labels cover only part of the legs in view
+}
+
+TEST(CnnReal, ExportWritesTheDetectorsOwnImagesAndTheSplit) {
+  LAFLECTOR_REQUIRE_DATA(bag, "ros1/person_following_outdoor.bag.zip");
+  LAFLECTOR_REQUIRE_DATA(two, "ros1/two_lasers_walkers.bag");
+  ExportOptions o;
+  o.data_dir = testing::dataDir();
+  o.out_dir = testing::makeTempDir("cnn_export");
+  o.sim_scenarios = {"single"};
+  o.sim_runs = 1;
+  o.quiet = true;
+  const ExportSummary sum = exportTrainingData(o);
+  // 6179 labelled scans of the followed person (3 without a cluster near the
+  // label), the two-laser labelled scans, 500 simulated scans.
+  EXPECT_EQ(sum.images, sum.train + sum.test);
+  EXPECT_EQ(sum.skipped_no_legs, 3);
+  EXPECT_EQ(sum.test, 3088 + 456);
+  EXPECT_EQ(sum.images, 6176 + 1097 + 500);
+  EXPECT_EQ(static_cast<int64_t>(std::filesystem::file_size(o.out_dir + "/inputs.bits")), sum.images * 256 * 256 / 8);
+  EXPECT_EQ(static_cast<int64_t>(std::filesystem::file_size(o.out_dir + "/targets.bits")), sum.images * 256 * 256 / 8);
+  // Image 0 is the first labelled two-laser scan: exactly what the detector draws.
+  const LabelledRecording rec = twoLasersWalkers(testing::dataDir());
+  const auto scans = readScans(rec.recording);
+  const sensors::Scan* first = nullptr;
+  for (const auto& s : scans) {
+    if (rec.labelsOf(s)) {
+      first = &s;
+      break;
+    }
+  }
+  ASSERT_NE(first, nullptr);
+  detection::DetectorContext ctx;
+  ctx.scan = first;
+  detection::ImageGeometry g;
+  const cv::Mat img = detection::cnnInputImage({}, ctx, detection::CnnOptions{}, g);
+  std::ifstream f(o.out_dir + "/inputs.bits", std::ios::binary);
+  std::vector<unsigned char> bits(256 * 256 / 8);
+  f.read(reinterpret_cast<char*>(bits.data()), static_cast<std::streamsize>(bits.size()));
+  int differ = 0, set = 0;
+  for (int k = 0; k < 256 * 256; ++k) {
+    const bool b = bits[k / 8] & (0x80 >> (k % 8));
+    differ += b != (img.at<uint8_t>(k / 256, k % 256) != 0);
+    set += b;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(set, 100);
+  std::ifstream index(o.out_dir + "/index.csv");
+  std::string header, row0;
+  std::getline(index, header);
+  std::getline(index, row0);
+  EXPECT_EQ(header, "i,source,sensor,stamp_ns,split,legs,window");
+  EXPECT_EQ(row0.rfind("0,two_lasers_walkers," + first->sensor + "," + std::to_string(first->header_stamp_ns) + ",train,", 0), 0u)
+      << row0;
 }
 
 }  // namespace

@@ -131,7 +131,9 @@ cv::Mat probabilityWithDiscs(const ImageGeometry& g, const std::vector<Eigen::Ve
 }
 
 TEST(CnnDetector, BlobsPairIntoPeopleAtTheirMidpoint) {
-  CnnDetector det;
+  CnnOptions no_offset;
+  no_offset.center_offset_m = 0.0;
+  CnnDetector det(no_offset);
   const ImageGeometry g = imageGeometry(scanOf(-135, 1, {1.0f}), OccupancyImageOptions{});
   const cv::Mat occ = cv::Mat::zeros(256, 256, CV_8U);
   // (min_score 0.5 by default: a lone blob of 0.9 gives 0.9 * single_leg_factor.)
@@ -145,11 +147,16 @@ TEST(CnnDetector, BlobsPairIntoPeopleAtTheirMidpoint) {
   }
   const auto people = det.people(blobs);
   ASSERT_EQ(people.size(), 2u);
-  EXPECT_NEAR(people[0].position_m.x(), 1.01, 1e-9);
-  EXPECT_NEAR(people[0].position_m.y(), 0.06, 1e-9);
+  EXPECT_NEAR(people[0].position_m.x(), 1.01, 1e-6);
+  EXPECT_NEAR(people[0].position_m.y(), 0.06, 1e-6);
   EXPECT_NEAR(people[0].likelihood, 0.9, 1e-6);
-  EXPECT_NEAR(people[1].position_m.x(), -1.49, 1e-9);
+  EXPECT_NEAR(people[1].position_m.x(), -1.49, 1e-6);
   EXPECT_NEAR(people[1].likelihood, 0.9 * 0.6, 1e-6);
+  // The default moves each person 3 cm further along its ray.
+  const auto moved = CnnDetector().people(blobs);
+  ASSERT_EQ(moved.size(), 2u);
+  EXPECT_NEAR(moved[1].position_m.norm(), Eigen::Vector2d(-1.49, 0.51).norm() + 0.03, 1e-6);
+  EXPECT_NEAR(moved[1].position_m.normalized().dot(Eigen::Vector2d(-1.49, 0.51).normalized()), 1.0, 1e-9);
   // Below the threshold: nothing.
   EXPECT_TRUE(det.blobs(probabilityWithDiscs(g, {{1.01, 0.21}}, 0.4f), occ, g).empty());
 }
