@@ -203,11 +203,11 @@ def main():
         f.write(f"""LaFlector occupancy-image leg network (PeTra-style U-Net), ONNX opset 11
 model: LegUNet c={args.channels}, {nparams} parameters; input 1x1xHxW occupancy (0/1, {res} m per pixel,
   H and W multiples of 4), output 1x1xHxW leg probability (sigmoid)
-trained with: /usr/bin/python3 scripts/train_cnn.py --data DATA --out {args.out} --steps {args.steps} --batch {args.batch} --crop {args.crop} --channels {args.channels} --lr {args.lr} --pos-weight {args.pos_weight} --threads {args.threads} --seed {args.seed} --weights {args.weights}
+trained with: /usr/bin/python3 scripts/train_cnn.py --data DATA --out {args.out}{' --reference ' + args.reference if args.reference else ''} --steps {args.steps} --batch {args.batch} --crop {args.crop} --channels {args.channels} --lr {args.lr} --pos-weight {args.pos_weight} --threads {args.threads} --seed {args.seed} --weights {args.weights}
   where DATA is written by: build/bin/laflector-cnn-export --data ../shared/data --out DATA
-training time: {train_minutes:.1f} min on {args.threads} CPU threads (torch {torch.__version__})
+training time: {train_minutes:.1f} min on {args.threads} CPU thread(s) (torch {torch.__version__})
 data (split column of DATA/index.csv; only 'train' rows were used):
-  two_lasers_walkers.bag, both lasers, labelled scans in the first 60% of the labelled time span -> train, rest -> test
+  two_lasers_walkers.bag, both lasers, labelled scans in the first 60% of each label file's labelled time span -> train, rest -> test
   person_following_outdoor.bag.zip, labelled scans: first 50% by stamp -> train, last 50% -> test
   simulated scenes (laflector-sim scenarios, leg-height sensors): train only
 {listing}held-out pixel figures (threshold 0.5, every {args.test_stride}th test image):

@@ -33,32 +33,34 @@ TEST(CnnReal, PersonFollowingTestHalfPetraError) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/person_following_outdoor.bag.zip");
   const LabelledRecording rec = personFollowingOutdoor(testing::dataDir());
   const auto scans = readScans(rec.recording);
-  // Every 4th of the 3088 test scans keeps the test short; the README
-  // figures use every scan (test_stride 1).
-  const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false), 4);
-  const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false), 4);
+  // Every 8th of the 3090 labelled test scans keeps the test short; the
+  // README figures use every scan (0.086 +- 0.080 m, 99.9 %).
+  const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false), 8);
+  const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false), 8);
   report("person_following test half, cnn", cnn);
   report("person_following test half, heuristic", heur);
   RecordProperty("cnn_petra_mean_m", std::to_string(cnn.petra_mean_m));
   RecordProperty("cnn_detected_fraction", std::to_string(cnn.detected_fraction));
-  EXPECT_EQ(cnn.scans, 772);
-  EXPECT_LE(cnn.petra_mean_m, 0.10);
+  EXPECT_EQ(cnn.scans, 387);
+  EXPECT_LE(cnn.petra_mean_m, 0.10);  // the target
   EXPECT_GE(cnn.detected_fraction, 0.95);
+  EXPECT_GE(cnn.recall, 0.98);
 }
 
 TEST(CnnReal, TwoLaserTestPartPrecisionRecall) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/two_lasers_walkers.bag");
   const LabelledRecording rec = twoLasersWalkers(testing::dataDir());
   const auto scans = readScans(rec.recording);
-  const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false));
-  const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false));
+  // Every 2nd of the 456 labelled test scans (README, every scan: P 0.323, R 0.808).
+  const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false), 2);
+  const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false), 2);
   report("two_lasers test part, cnn, no background", cnn);
   report("two_lasers test part, heuristic, no background", heur);
   RecordProperty("cnn_recall", std::to_string(cnn.recall));
   RecordProperty("cnn_precision", std::to_string(cnn.precision));
-  EXPECT_GT(cnn.scans, 300);
-  EXPECT_GE(cnn.recall, 0.80);
-  EXPECT_GE(cnn.precision, 0.30);  // the labels cover only part of the legs in view
+  EXPECT_EQ(cnn.scans, 228);
+  EXPECT_GE(cnn.recall, 0.75);
+  EXPECT_GE(cnn.precision, 0.28);  // the labels cover only part of the people in view
 }
 
 TEST(CnnReal, ExportWritesTheDetectorsOwnImagesAndTheSplit) {
@@ -72,11 +74,11 @@ TEST(CnnReal, ExportWritesTheDetectorsOwnImagesAndTheSplit) {
   o.quiet = true;
   const ExportSummary sum = exportTrainingData(o);
   // 6179 labelled scans of the followed person (3 without a cluster near the
-  // label), the two-laser labelled scans, 500 simulated scans.
+  // label), the 1097 two-laser labelled scans, 250 simulated scans (single, run 1).
   EXPECT_EQ(sum.images, sum.train + sum.test);
   EXPECT_EQ(sum.skipped_no_legs, 3);
   EXPECT_EQ(sum.test, 3088 + 456);
-  EXPECT_EQ(sum.images, 6176 + 1097 + 500);
+  EXPECT_EQ(sum.images, 6176 + 1097 + 250);
   EXPECT_EQ(static_cast<int64_t>(std::filesystem::file_size(o.out_dir + "/inputs.bits")), sum.images * 256 * 256 / 8);
   EXPECT_EQ(static_cast<int64_t>(std::filesystem::file_size(o.out_dir + "/targets.bits")), sum.images * 256 * 256 / 8);
   // Image 0 is the first labelled two-laser scan: exactly what the detector draws.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 
@@ -120,6 +121,7 @@ TEST(CnnDetector, ShippedModelReproducesPyTorchOutput) {
       max_p = std::max(max_p, static_cast<double>(ref[r * 96 + c]));
     }
   }
+  std::printf("ONNX (OpenCV) vs PyTorch on the reference window: max difference %.3g\n", max_diff);
   EXPECT_LT(max_diff, 1e-4);
   EXPECT_GT(max_p, 0.5) << "the reference window holds a leg";
 }
