@@ -2,7 +2,7 @@
 """Trains LaFlector's occupancy-image leg network (PeTra-style U-Net) and
 exports it to ONNX for detection::CnnDetector (OpenCV DNN).
 
-Input: the folder laflector-cnn-export writes (inputs.bits, targets.bits,
+Input: the folder `laflector-train --detector cnn` exports (--cnn-data) (inputs.bits, targets.bits,
 index.csv, size.txt). Trains on the rows whose split is `train` only, reports
 pixel figures on the `test` rows, writes the ONNX model, a reference
 input/output pair for the C++ equality test, and a model card.
@@ -101,7 +101,7 @@ def pixel_figures(model, x_bits, y_bits, h, w, batch=16):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--data", required=True, help="folder written by laflector-cnn-export")
+    ap.add_argument("--data", required=True, help="folder exported by laflector-train --detector cnn (--cnn-data)")
     ap.add_argument("--out", required=True, help="ONNX model to write (e.g. maps/models/petra_cnn.onnx)")
     ap.add_argument("--reference", help="folder for the C++ test's reference input/output (tests/data/cnn)")
     ap.add_argument("--steps", type=int, default=2000)
@@ -204,7 +204,7 @@ def main():
 model: LegUNet c={args.channels}, {nparams} parameters; input 1x1xHxW occupancy (0/1, {res} m per pixel,
   H and W multiples of 4), output 1x1xHxW leg probability (sigmoid)
 trained with: /usr/bin/python3 scripts/train_cnn.py --data DATA --out {args.out}{' --reference ' + args.reference if args.reference else ''} --steps {args.steps} --batch {args.batch} --crop {args.crop} --channels {args.channels} --lr {args.lr} --pos-weight {args.pos_weight} --threads {args.threads} --seed {args.seed} --weights {args.weights}
-  where DATA is written by: build/bin/laflector-cnn-export --data ../shared/data --out DATA
+  run by: build/bin/laflector-train --detector cnn --data ../shared/data --cnn-data DATA (exports DATA first)
 training time: {train_minutes:.1f} min on {args.threads} CPU thread(s) (torch {torch.__version__})
 data (split column of DATA/index.csv; only 'train' rows were used):
   two_lasers_walkers.bag, both lasers, labelled scans in the first 60% of each label file's labelled time span -> train, rest -> test

@@ -151,21 +151,4 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
   return f;
 }
 
-std::string heldOutReport(const std::string& data_dir, const detection::DetectorOptions& options, int stride,
-                          bool train_part) {
-  std::string out;
-  for (const auto& rec : {personFollowingOutdoor(data_dir), twoLasersWalkers(data_dir)}) {
-    const HeldOutFigures f = evaluateHeldOut(rec, readScans(rec.recording), options, stride, train_part);
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "%s %s part (every %d): %lld scans, P %.3f R %.3f F1 %.3f; PeTra %.3f +- %.3f m, detected %.1f %%, "
-                  "radial %+.3f m, lateral %+.3f m; %.2f ms/scan\n",
-                  rec.name.c_str(), train_part ? "train" : "test", stride, static_cast<long long>(f.scans), f.precision,
-                  f.recall, f.f1, f.petra_mean_m, f.petra_std_m, 100 * f.detected_fraction, f.mean_radial_error_m,
-                  f.mean_lateral_error_m, f.ms_per_scan);
-    out += line;
-  }
-  return out;
-}
-
 }  // namespace laflector::cnn_data

@@ -66,9 +66,4 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
                                const detection::DetectorOptions& options, int test_stride = 1,
                                bool train_part = false);
 
-/// One line per labelled recording (person_following_outdoor,
-/// two_lasers_walkers) with evaluateHeldOut's figures for these options.
-std::string heldOutReport(const std::string& data_dir, const detection::DetectorOptions& options, int stride,
-                          bool train_part);
-
 }  // namespace laflector::cnn_data

@@ -28,8 +28,8 @@ void checkPersonDetectorName(const std::string& name) {
 }
 
 std::string defaultModelPath(const std::string& name) {
-  if (name == "trees") return std::make_unique<TreesDetector>(learned, heuristic);
-  if (name == "cnn") return std::make_unique<CnnDetector>(cnn, learned);
+  if (name == "trees") return std::string(LAFLECTOR_MODEL_DIR) + "/trees_legs.yml.gz";
+  if (name == "cnn") return std::string(LAFLECTOR_MODEL_DIR) + "/petra_cnn.onnx";
   return "";
 }
 

@@ -26,6 +26,8 @@ void addTrainFlags(CLI::App& app, TrainArgs& a) {
   app.add_option("--min-samples", a.trees.min_sample_count, "trees: samples a node needs to be split")
       ->capture_default_str();
   app.add_option("--seed", a.trees.seed, "trees: RNG seed")->capture_default_str();
+  app.add_option("--cnn-data", a.cnn_data_dir, "cnn: folder for the exported training images")->capture_default_str();
+  app.add_option("--cnn-steps", a.cnn_steps, "cnn: training steps")->capture_default_str();
 }
 
 int runTrainApp(const TrainArgs& a, std::ostream& out) {

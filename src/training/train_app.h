@@ -29,6 +29,8 @@ struct TrainArgs {
   std::vector<std::string> sim_scenarios = {"crossing", "multi", "crowd", "standing"};  ///< run 1 of each
   DataOptions data;
   detection::TreesTrainOptions trees;
+  std::string cnn_data_dir = "/tmp/laflector_cnn_data";  ///< cnn: where the exported images go
+  int cnn_steps = 2500;             ///< cnn: training steps of scripts/train_cnn.py
 };
 
 void addTrainFlags(CLI::App& app, TrainArgs& args);
