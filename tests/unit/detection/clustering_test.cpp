@@ -110,11 +110,12 @@ TEST(Heuristic, WidthVersusExpectedPointCount) {
 
 TEST(Heuristic, UnknownDetectorNameIsAConfigErrorListingTheKnownOnes) {
   EXPECT_EQ(makePersonDetector("heuristic")->name(), "heuristic");
+  EXPECT_EQ(makePersonDetector("cnn")->name(), "cnn");
   try {
-    makePersonDetector("cnn");
+    makePersonDetector("yolo");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("heuristic"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("heuristic, trees, cnn"), std::string::npos) << e.what();
   }
 }
 

@@ -163,7 +163,7 @@ TEST(DetectorOptions, StrictYaml) {
   std::ofstream(dir + "/ok.yaml") << "detector: heuristic\nbackground: {absorb_after_s: 60}\n"
                                      "cluster: {min_points: 2}\nheuristic: {leg_pair_max_m: 0.4}\n";
   std::ofstream(dir + "/typo.yaml") << "cluster: {min_pionts: 2}\n";
-  std::ofstream(dir + "/name.yaml") << "detector: cnn\n";
+  std::ofstream(dir + "/name.yaml") << "detector: yolo\n";  // not a detector (cnn and trees are)
   const auto o = DetectorOptions::fromYaml(dir + "/ok.yaml");
   EXPECT_DOUBLE_EQ(o.background.absorb_after_s, 60.0);
   EXPECT_EQ(o.cluster.min_points, 2);
