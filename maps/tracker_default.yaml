@@ -26,7 +26,7 @@ lifecycle:
   max_unseen_visible_s: 0.8
   max_unseen_occluded_s: 4.0
   max_hold_stationary_s: 120.0
-  hold_min_travel_m: 0.0
+  hold_min_travel_m: 0.3
   stationary_speed_mps: 0.25
   hold_sigma_m: 0.1
   max_position_sigma_m: 6.0

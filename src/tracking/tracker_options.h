@@ -69,11 +69,10 @@ struct LifecycleOptions {
   /// background) is held this long without detections [s].
   double max_hold_stationary_s = 120.0;
   /// A track is held standing only once it has moved at least this far from
-  /// where it was born (0 = off, the default) [m]: a person walked in before
-  /// standing still, while a spot that flickers on the detector never moved.
-  /// 0.3 brings populated_2's stay on static structure from 1.33 s to 0.93 s
-  /// but is off: it also changes the bump test's unguarded baseline (README).
-  double hold_min_travel_m = 0.0;
+  /// where it was born (0 = off) [m]: a person walked in before standing
+  /// still, while a spot that flickers on the detector never moved (a thin
+  /// object in front of a wall, held by the beams its structure returns).
+  double hold_min_travel_m = 0.3;
   double stationary_speed_mps = 0.25;  ///< below this a track counts as standing [m/s]
   double hold_sigma_m = 0.1;           ///< sigma of the stay-in-place pseudo-measurement of a held track [m]
   double max_position_sigma_m = 6.0;   ///< deleted when its position sigma grows past this [m]

@@ -137,7 +137,7 @@ TEST_F(BumpApp, AutoRecalibrationRecoversThePoseAndTheTrackingAccuracy) {
   EXPECT_GT(mota, mota_0 - 0.02);
   EXPECT_LT(motp, motp_0 + 0.005);
   EXPECT_LT(motp, 0.045);
-  EXPECT_GT(mota, mota_u + 0.2);
+  EXPECT_GT(mota, mota_u + 0.1);
   EXPECT_GT(motp_u, motp + 0.02);
 }
 

@@ -92,12 +92,11 @@ TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {
     std::cout << b << ": " << jsonNumber(r.summary, "unique_tracks") << " tracks, longest on static structure " << s
               << " s, " << jsonNumber(r.summary, "scans") << " scans in " << jsonNumber(r.summary, "wall_s") << " s\n";
     EXPECT_GE(s, 0.0);
-    // Issue 5 asks < 1 s: reached on corridor (0), populated_1 (0.93 s)
-    // and populated_3 (0.67 s); not on populated_2 (1.33 s) and
-    // stationary_legs (2.1 s: a track at 5.4 m, 0.2 m short of the sensor's
-    // range limit, in a gap of the far wall). Guarded at the level reached.
-    const bool short_of_target = std::string(b).find("stationary_legs") != std::string::npos ||
-                                 std::string(b).find("populated_2") != std::string::npos;
+    // Issue 5 asks < 1 s: reached on corridor (0), populated_1/2 (0.93 s)
+    // and populated_3 (0.67 s); not on stationary_legs (2.2 s: tracks by
+    // the far wall near the sensor's 5.6 m range limit). Guarded at the
+    // level reached.
+    const bool short_of_target = std::string(b).find("stationary_legs") != std::string::npos;
     EXPECT_LT(s, short_of_target ? 2.5 : 1.0) << b;
     EXPECT_GT(jsonNumber(r.summary, "unique_tracks"), 0) << b;
   }
