@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on built-in data (no ../shared needed). Output in ${1:-demo_out}/.
 # The full chain on a simulated multi-sensor scene: laflector-sim makes the
-# scans (4 LiDARs, 6 people, 30 s), laflector-tracker tracks them exactly as
+# scans (4 LiDARs, 6 people, 60 s), laflector-tracker tracks them exactly as
 # outside tools run it, laflector-eval scores the tracks against the ground
 # truth; the tracks CSV, the summary and a picture stay in OUT_DIR.
 set -euo pipefail
@@ -11,8 +11,8 @@ mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 bin="$PWD/build/bin"
 
-echo "demo: simulating scenario 'multi' (sim_lab 10x8 m, 4 sensors, 6 people, 30 s)"
-"$bin/laflector-sim" --scenario multi --run 1 --duration 30 --out "$out/sim"
+echo "demo: simulating scenario 'multi' (sim_lab 10x8 m, 4 sensors, 6 people, 60 s)"
+"$bin/laflector-sim" --scenario multi --run 1 --out "$out/sim"
 
 # Calibrate the scene first: the site file loses every pose but the first
 # sensor's (which fixes the frame, so tracks stay comparable with the ground
@@ -32,12 +32,11 @@ echo "demo: scoring the tracks against the simulator's ground truth"
 
 echo "demo: outputs in $out: calibrated/ (site.yaml, map, site_overlay.png, report.json), tracks.csv, tracks.png (tracks over the learnt background), tracker_summary.json, eval.json, sim/"
 
-# Views and reports: a simulated lab (4 LiDARs, 6 people), tracked by the
-# viewer on the fly, drawn to a video and PNG snapshots, and the analytics
-# report of those tracks (open $out/report/index.html).
+# Views and reports: the same simulated lab, tracked by the viewer on the fly
+# (true poses), drawn to a video and PNG snapshots, and the analytics report of
+# those tracks (open $out/report/index.html).
 if [ -x build/bin/laflector-sim ] && [ -x build/bin/laflector-view ] && [ -x build/bin/laflector-report ]; then
-  sim="$out/sim_multi"
-  [ -f "$sim/scans.lcmlog" ] || build/bin/laflector-sim --scenario multi --run 1 --out "$sim"
+  sim="$out/sim"
   build/bin/laflector-view --site "$sim/site.yaml" --input "$sim/scans.lcmlog" --render "$out/view/multi.mp4" \
     --snapshots "$out/view" --snapshot-every 10 --save-tracks "$out/view/tracks.csv"
   build/bin/laflector-report --site "$sim/site.yaml" --tracks "$out/view/tracks.csv" --out "$out/report"

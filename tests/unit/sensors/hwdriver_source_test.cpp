@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "common/error.h"
 #include "sensors/mrpt_scan_convert.h"
@@ -146,6 +148,9 @@ TEST(HwDriverSourceTest, RealHokuyoDriverReadsTheSimulatedDeviceExactly) {
     EXPECT_TRUE(found) << "scan " << k << " is none of the frames after " << frame;
   }
   EXPECT_LE(frame, 14);
+  // The device counts a scan once its send() returns, which may be after the
+  // driver has already parsed it: give the device's thread a moment.
+  for (int i = 0; i < 200 && device.scansServed() < 12; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_GE(device.scansServed(), 12);
   EXPECT_EQ(device.connections(), 1);
 }
