@@ -78,11 +78,7 @@ LabelledRecording personFollowingOutdoor(const std::string& data_dir) {
 std::vector<sensors::Scan> readScans(const std::string& path) {
   sensors::SourceOptions o;
   o.quiet = true;
-  auto src = sensors::openRecording(path, o);
-  std::vector<sensors::Scan> out;
-  sensors::Scan s;
-  while (src->next(s)) out.push_back(s);
-  return out;
+  return sensors::readAllScans(path, o);
 }
 
 HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<sensors::Scan>& scans,

@@ -69,4 +69,7 @@ class ScanSource {
 /// cannot (missing, unknown format, corrupt header).
 std::unique_ptr<ScanSource> openRecording(const std::string& path, const SourceOptions& options = {});
 
+/// Every scan of a recording, in its order (openRecording, read to the end).
+std::vector<Scan> readAllScans(const std::string& path, const SourceOptions& options = {});
+
 }  // namespace laflector::sensors

@@ -19,10 +19,7 @@ std::vector<sensors::Scan> readScans(const std::string& path, const std::string&
   sensors::SourceOptions so;
   so.quiet = true;
   if (!topic.empty()) so.topics.push_back(topic);
-  auto src = sensors::openRecording(path, so);
-  std::vector<sensors::Scan> out;
-  sensors::Scan s;
-  while (src->next(s)) out.push_back(s);
+  auto out = sensors::readAllScans(path, so);
   if (out.empty()) throw InputError(path + ": no scans");
   return out;
 }

@@ -16,11 +16,7 @@ namespace {
 std::vector<sensors::Scan> readAll(const std::string& path) {
   sensors::SourceOptions o;
   o.quiet = true;
-  auto src = sensors::openRecording(path, o);
-  std::vector<sensors::Scan> out;
-  sensors::Scan s;
-  while (src->next(s)) out.push_back(s);
-  return out;
+  return sensors::readAllScans(path, o);
 }
 
 /// The beams that hit static structure in the first seconds: a return in at
