@@ -135,10 +135,7 @@ std::vector<Detection> CnnDetector::people(const std::vector<LegBlob>& legs) con
     d.likelihood = std::clamp(legs[k].score * options_.single_leg_factor, 0.0, 1.0);
     if (d.likelihood >= learned_.min_score) out.push_back(d);
   }
-  for (Detection& d : out) {
-    const double r = d.position_m.norm();
-    if (r > 1e-9) d.position_m *= (r + options_.center_offset_m) / r;
-  }
+  for (Detection& d : out) d.position_m = movedAlongRay(d.position_m, options_.center_offset_m);
   return out;
 }
 

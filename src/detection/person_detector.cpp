@@ -70,26 +70,13 @@ double HeuristicDetector::legsTogetherScore(const Cluster& c, double dtheta) con
   return score(c, dtheta, options_.leg_width_max_m, options_.legs_together_max_m);
 }
 
-namespace {
-Detection fromCluster(const Cluster& c, double likelihood, double center_offset_m) {
-  Detection d;
-  const double r = c.centroid.norm();
-  d.position_m = r > 1e-9 ? Eigen::Vector2d(c.centroid * ((r + center_offset_m) / r)) : c.centroid;
-  d.covariance = c.covariance;
-  d.width_m = c.width_m;
-  d.npoints = c.npoints();
-  d.likelihood = std::clamp(likelihood, 0.0, 1.0);
-  return d;
-}
-}  // namespace
-
 std::vector<Detection> HeuristicDetector::detect(const std::vector<Cluster>& clusters, const DetectorContext& ctx) {
   std::vector<Detection> out;
   const double dtheta = ctx.scan ? ctx.scan->angle_increment_rad : 0.0;
   if (ctx.mount == site::MountHeight::kTorso) {
     for (const Cluster& c : clusters) {
       const double l = torsoScore(c, dtheta);
-      if (l >= options_.min_likelihood) out.push_back(fromCluster(c, l, options_.torso_center_offset_m));
+      if (l >= options_.min_likelihood) out.push_back(clusterDetection(c, l, options_.torso_center_offset_m));
     }
     return out;
   }
@@ -104,39 +91,26 @@ std::vector<Detection> HeuristicDetector::detect(const std::vector<Cluster>& clu
     const Cluster& c = clusters[k];
     const double together = legsTogetherScore(c, dtheta);
     if (together >= options_.min_likelihood) {
-      out.push_back(fromCluster(c, together, options_.leg_center_offset_m + 0.5 * options_.leg_width_min_m));
+      out.push_back(clusterDetection(c, together, options_.leg_center_offset_m + 0.5 * options_.leg_width_min_m));
       continue;
     }
     const double l = legScore(c, dtheta);
     if (l >= options_.min_likelihood) {
-      const double r = c.centroid.norm();
-      const Eigen::Vector2d centre = r > 1e-9 ? Eigen::Vector2d(c.centroid * ((r + options_.leg_center_offset_m) / r)) : c.centroid;
-      legs.push_back({k, l, centre});
+      legs.push_back({k, l, movedAlongRay(c.centroid, options_.leg_center_offset_m)});
     }
   }
   std::vector<Eigen::Vector2d> centres;
   for (const Leg& leg : legs) centres.push_back(leg.centre);
   std::vector<bool> used;
   for (const auto& [a, b] : pairClosest(centres, options_.leg_pair_max_m, used)) {
-    const Cluster& ca = clusters[legs[a].cluster];
-    const Cluster& cb = clusters[legs[b].cluster];
-    Detection d;
-    d.position_m = 0.5 * (legs[a].centre + legs[b].centre);
-    const Eigen::Vector2d half = 0.5 * (legs[a].centre - legs[b].centre);
-    // Mean of two estimates plus the spread between them (the centre is
-    // between the legs, known to about half their distance).
-    d.covariance = 0.25 * (ca.covariance + cb.covariance) + half * half.transpose();
-    d.width_m = std::max({(ca.points.front() - cb.points.back()).norm(), (cb.points.front() - ca.points.back()).norm(),
-                          ca.width_m, cb.width_m});
-    d.npoints = ca.npoints() + cb.npoints();
-    d.likelihood = std::clamp(0.5 * (legs[a].score + legs[b].score), 0.0, 1.0);
-    out.push_back(d);
+    out.push_back(legPairDetection(clusters[legs[a].cluster], clusters[legs[b].cluster], legs[a].centre, legs[b].centre,
+                                   0.5 * (legs[a].score + legs[b].score)));
   }
   for (std::size_t k = 0; k < legs.size(); ++k) {
     if (used[k]) continue;
     const double l = legs[k].score * options_.single_leg_factor;
     if (l < options_.min_likelihood) continue;
-    Detection d = fromCluster(clusters[legs[k].cluster], l, options_.leg_center_offset_m);
+    Detection d = clusterDetection(clusters[legs[k].cluster], l, options_.leg_center_offset_m);
     // One leg: the person's centre is within a leg spacing of it.
     d.covariance += Eigen::Matrix2d::Identity() * 0.15 * 0.15;
     out.push_back(d);

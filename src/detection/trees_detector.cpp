@@ -8,6 +8,7 @@
 #include <opencv2/ml.hpp>
 
 #include "common/error.h"
+#include "detection/leg_pairing.h"
 
 namespace laflector::detection {
 
@@ -100,73 +101,36 @@ std::vector<double> TreesDetector::clusterScores(const std::vector<Cluster>& clu
   return out;
 }
 
-namespace {
-Eigen::Vector2d movedBack(const Eigen::Vector2d& p, double offset_m) {
-  const double r = p.norm();
-  return r > 1e-9 ? Eigen::Vector2d(p * ((r + offset_m) / r)) : p;
-}
-}  // namespace
-
 std::vector<Detection> TreesDetector::detect(const std::vector<Cluster>& clusters, const DetectorContext& ctx) {
   std::vector<Detection> out;
   if (!ctx.scan || clusters.empty()) return out;
   const std::vector<double> score = clusterScores(clusters, *ctx.scan);
-  struct Part {
-    std::size_t k;
-    Eigen::Vector2d centre;
-  };
-  std::vector<Part> parts;
   const bool torso = ctx.mount == site::MountHeight::kTorso;
+  const double offset = torso ? grouping_.torso_center_offset_m : options_.leg_centre_offset_m;
+  std::vector<std::size_t> parts;  // clusters scored as a leg (or torso)
+  std::vector<Eigen::Vector2d> centres;
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     if (score[k] < options_.min_score) continue;
-    const double offset = torso ? grouping_.torso_center_offset_m : options_.leg_centre_offset_m;
-    parts.push_back({k, movedBack(clusters[k].centroid, offset)});
+    parts.push_back(k);
+    centres.push_back(movedAlongRay(clusters[k].centroid, offset));
   }
-  auto single = [&](const Part& p) {
-    const Cluster& c = clusters[p.k];
-    Detection d;
-    d.position_m = p.centre;
-    d.covariance = c.covariance;
+  auto single = [&](std::size_t k) {
+    Detection d = clusterDetection(clusters[k], score[k], offset);
     if (!torso) d.covariance += Eigen::Matrix2d::Identity() * 0.1 * 0.1;  // one leg or both: the centre is near
-    d.width_m = c.width_m;
-    d.npoints = c.npoints();
-    d.likelihood = score[p.k];
     return d;
   };
   if (torso) {
-    for (const Part& p : parts) out.push_back(single(p));
+    for (std::size_t k : parts) out.push_back(single(k));
     return out;
   }
   // Leg height: pair the closest parts within leg_pair_max_m, as the heuristic does.
-  struct Pair {
-    double d;
-    std::size_t a, b;
-  };
-  std::vector<Pair> pairs;
-  for (std::size_t a = 0; a < parts.size(); ++a)
-    for (std::size_t b = a + 1; b < parts.size(); ++b) {
-      const double d = (parts[a].centre - parts[b].centre).norm();
-      if (d <= grouping_.leg_pair_max_m) pairs.push_back({d, a, b});
-    }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
-  std::vector<bool> used(parts.size(), false);
-  for (const Pair& p : pairs) {
-    if (used[p.a] || used[p.b]) continue;
-    used[p.a] = used[p.b] = true;
-    const Cluster& ca = clusters[parts[p.a].k];
-    const Cluster& cb = clusters[parts[p.b].k];
-    Detection d;
-    d.position_m = 0.5 * (parts[p.a].centre + parts[p.b].centre);
-    const Eigen::Vector2d half = 0.5 * (parts[p.a].centre - parts[p.b].centre);
-    d.covariance = 0.25 * (ca.covariance + cb.covariance) + half * half.transpose();
-    d.width_m = std::max({(ca.points.front() - cb.points.back()).norm(), (cb.points.front() - ca.points.back()).norm(),
-                          ca.width_m, cb.width_m});
-    d.npoints = ca.npoints() + cb.npoints();
-    d.likelihood = 0.5 * (score[parts[p.a].k] + score[parts[p.b].k]);
-    out.push_back(d);
+  std::vector<bool> used;
+  for (const auto& [a, b] : pairClosest(centres, grouping_.leg_pair_max_m, used)) {
+    const std::size_t ka = parts[a], kb = parts[b];
+    out.push_back(legPairDetection(clusters[ka], clusters[kb], centres[a], centres[b], 0.5 * (score[ka] + score[kb])));
   }
-  for (std::size_t k = 0; k < parts.size(); ++k)
-    if (!used[k]) out.push_back(single(parts[k]));
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!used[i]) out.push_back(single(parts[i]));
   return out;
 }
 
