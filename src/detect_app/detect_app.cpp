@@ -48,12 +48,7 @@ DetectSummary runDetect(const DetectArgs& a, std::ostream& out) {
   so.quiet = a.quiet;
   so.topics = a.topics;
   so.clock = a.clock == "record" ? sensors::Clock::kRecordTime : sensors::Clock::kHeaderStamp;
-  std::vector<sensors::Scan> scans;
-  {
-    auto src = sensors::openRecording(a.input, so);
-    sensors::Scan s;
-    while (src->next(s)) scans.push_back(s);
-  }
+  const std::vector<sensors::Scan> scans = sensors::readAllScans(a.input, so);
   std::map<std::string, std::unique_ptr<detection::DetectionPipeline>> pipes;
   auto pipe = [&](const std::string& sensor) -> detection::DetectionPipeline& {
     auto& p = pipes[sensor];

@@ -74,12 +74,15 @@ std::unique_ptr<ScanSource> openRecording(const std::string& path, const SourceO
                           "an MRPT .rawlog or an LCM log)");
 }
 
-std::vector<Scan> readAllScans(const std::string& path, const SourceOptions& options) {
-  auto src = openRecording(path, options);
+std::vector<Scan> readAllScans(ScanSource& source) {
   std::vector<Scan> out;
   Scan s;
-  while (src->next(s)) out.push_back(s);
+  while (source.next(s)) out.push_back(s);
   return out;
+}
+
+std::vector<Scan> readAllScans(const std::string& path, const SourceOptions& options) {
+  return readAllScans(*openRecording(path, options));
 }
 
 }  // namespace laflector::sensors

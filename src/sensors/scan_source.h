@@ -71,5 +71,8 @@ std::unique_ptr<ScanSource> openRecording(const std::string& path, const SourceO
 
 /// Every scan of a recording, in its order (openRecording, read to the end).
 std::vector<Scan> readAllScans(const std::string& path, const SourceOptions& options = {});
+/// Every scan `source` has left, in its order; what it skips stays counted in
+/// source.skips().
+std::vector<Scan> readAllScans(ScanSource& source);
 
 }  // namespace laflector::sensors

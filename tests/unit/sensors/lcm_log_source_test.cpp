@@ -39,13 +39,6 @@ Scan scanAt(const std::string& sensor, int64_t utime, int k) {
   return s;
 }
 
-std::vector<Scan> readAll(ScanSource& src) {
-  std::vector<Scan> out;
-  Scan s;
-  while (src.next(s)) out.push_back(s);
-  return out;
-}
-
 TEST(LcmLogSource, ReadsScanChannelsExactlyInFileOrder) {
   const std::string dir = testing::makeTempDir("lcmlog");
   const std::string path = dir + "/a.lcmlog";
@@ -63,7 +56,7 @@ TEST(LcmLogSource, ReadsScanChannelsExactlyInFileOrder) {
   ASSERT_EQ(src->topics().size(), 2u);
   EXPECT_EQ(src->topics()[0].topic, "SCAN_a");
   EXPECT_EQ(src->topics()[0].messages, 10);
-  const auto scans = readAll(*src);
+  const auto scans = readAllScans(*src);
   ASSERT_EQ(scans.size(), 20u);
   EXPECT_EQ(src->skips().total(), 0);
   for (std::size_t i = 0; i < scans.size(); ++i) {
@@ -82,7 +75,7 @@ TEST(LcmLogSource, ReadsScanChannelsExactlyInFileOrder) {
   SourceOptions opt;
   opt.clock = Clock::kRecordTime;
   opt.topics = {"SCAN_b"};
-  const auto b = readAll(*openRecording(path, opt));
+  const auto b = readAllScans(path, opt);
   ASSERT_EQ(b.size(), 10u);
   EXPECT_EQ(b[0].stamp_ns, utimeToNs(1050007));
   opt.topics = {"SCAN_c"};
@@ -134,7 +127,7 @@ TEST(LcmLogSource, MalformedEventsAreCountedSkipsNamingChannelAndEvent) {
   }
   ::testing::internal::CaptureStderr();
   auto src = openRecording(path);
-  const auto scans = readAll(*src);
+  const auto scans = readAllScans(*src);
   const std::string err = ::testing::internal::GetCapturedStderr();
   ASSERT_EQ(scans.size(), 4u);
   EXPECT_EQ(src->skips().count(skip_reason::kMalformedLcm), 3);
@@ -167,7 +160,7 @@ TEST(LcmLogSource, DamagedFramingResyncsAndCountsTruncation) {
   SourceOptions opt;
   opt.quiet = true;
   auto src = openRecording(path, opt);
-  const auto scans = readAll(*src);
+  const auto scans = readAllScans(*src);
   ASSERT_EQ(scans.size(), 4u);
   EXPECT_EQ(scans[2].seq, 3);
   EXPECT_EQ(src->skips().count(skip_reason::kCorruptFile), 1);

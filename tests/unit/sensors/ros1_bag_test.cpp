@@ -16,13 +16,6 @@ namespace {
 
 using fixtures::makeScan;
 
-std::vector<Scan> readAll(ScanSource& src) {
-  std::vector<Scan> out;
-  Scan s;
-  while (src.next(s)) out.push_back(s);
-  return out;
-}
-
 /// Two topics interleaved (front at 10 Hz, back offset by 30 ms), `n` each.
 std::string writeTwoTopicBag(const std::string& dir, const std::string& compression, int n = 50,
                              std::size_t chunk_bytes = 768 * 1024) {
@@ -67,7 +60,7 @@ TEST_P(Ros1BagTest, WriterThenReaderIsExactAndTimeOrdered) {
     EXPECT_EQ(t.type, "sensor_msgs/LaserScan");
     EXPECT_EQ(t.messages, 50);
   }
-  const std::vector<Scan> scans = readAll(*src);
+  const std::vector<Scan> scans = readAllScans(*src);
   ASSERT_EQ(scans.size(), 100u);
   EXPECT_EQ(src->skips().total(), 0);
   int nf = 0, nb = 0;
@@ -99,7 +92,7 @@ TEST(Ros1Bag, RecordClockAndTopicFilter) {
   opt.clock = Clock::kRecordTime;
   opt.topics = {"back/scan"};
   auto src = openRecording(path, opt);
-  const auto scans = readAll(*src);
+  const auto scans = readAllScans(*src);
   ASSERT_EQ(scans.size(), 10u);
   for (const auto& s : scans) {
     EXPECT_EQ(s.topic, "back/scan");
@@ -107,7 +100,7 @@ TEST(Ros1Bag, RecordClockAndTopicFilter) {
     EXPECT_EQ(s.record_stamp_ns - s.header_stamp_ns, 1000000);
   }
   opt.topics = {"/back/scan", "front/scan"};  // leading slash optional both ways
-  EXPECT_EQ(readAll(*openRecording(path, opt)).size(), 20u);
+  EXPECT_EQ(readAllScans(path, opt).size(), 20u);
 }
 
 TEST(Ros1Bag, UnknownTopicNamesItAndListsTheOthers) {
@@ -150,7 +143,7 @@ TEST(Ros1Bag, TruncatedAtManyOffsetsDeliversTheScansBeforeTheCut) {
   for (const std::string comp : {"none", "bz2", "lz4"}) {
     const std::string path = writeTwoTopicBag(dir, comp, 40, 4 * 1024);
     const std::vector<uint8_t> bytes = fixtures::readBytes(path);
-    const std::size_t full = readAll(*openRecording(path)).size();
+    const std::size_t full = readAllScans(path).size();
     ASSERT_EQ(full, 80u);
     std::size_t last = 0;
     const std::string cut = dir + "/cut_" + comp + ".bag";
@@ -161,7 +154,7 @@ TEST(Ros1Bag, TruncatedAtManyOffsetsDeliversTheScansBeforeTheCut) {
       SourceOptions opt;
       opt.quiet = true;
       auto src = openRecording(cut, opt);
-      const auto scans = readAll(*src);
+      const auto scans = readAllScans(*src);
       EXPECT_GE(src->skips().total(), 1) << comp << " cut at " << n;
       EXPECT_EQ(src->skips().count(skip_reason::kTruncated), 1) << comp << " cut at " << n;
       // Scans are a prefix in time of the full recording (nothing invented).
@@ -200,7 +193,7 @@ TEST(Ros1Bag, TruncationSkipNamesTheFile) {
   fixtures::writeBytes(cut, bytes, bytes.size() / 2);
   ::testing::internal::CaptureStderr();
   auto src = openRecording(cut);
-  const std::size_t n = readAll(*src).size();
+  const std::size_t n = readAllScans(*src).size();
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_GT(n, 10u);
   EXPECT_LT(n, 40u);
@@ -241,7 +234,7 @@ TEST(Ros1Bag, CorruptBytesInAChunkAreCountedSkips) {
   SourceOptions opt;
   opt.quiet = true;
   auto src = openRecording(bad, opt);
-  EXPECT_EQ(readAll(*src).size(), 38u);
+  EXPECT_EQ(readAllScans(*src).size(), 38u);
   EXPECT_EQ(src->skips().count(skip_reason::kCorruptChunk), 1);  // index points at a non-message
   EXPECT_EQ(src->skips().count(skip_reason::kMalformed), 1);     // frame_id runs past the message
   EXPECT_EQ(src->skipsByTopic().at("/front/scan") + src->skipsByTopic().at("back/scan"), 2);
@@ -266,7 +259,7 @@ TEST(Ros1Bag, CorruptCompressedChunkLosesOnlyThatChunk) {
   SourceOptions opt;
   opt.quiet = true;
   auto src = openRecording(bad, opt);
-  const std::size_t n = readAll(*src).size();
+  const std::size_t n = readAllScans(*src).size();
   EXPECT_LT(n, 80u);
   EXPECT_GT(n, 40u);
   EXPECT_EQ(static_cast<int64_t>(n) + src->skips().count(skip_reason::kCorruptChunk) - 1, 80);

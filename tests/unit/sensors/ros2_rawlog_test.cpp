@@ -20,13 +20,6 @@ namespace {
 using fixtures::makeScan;
 namespace fs = std::filesystem;
 
-std::vector<Scan> readAll(ScanSource& src) {
-  std::vector<Scan> out;
-  Scan s;
-  while (src.next(s)) out.push_back(s);
-  return out;
-}
-
 struct Ros2Message {
   int64_t topic_id;
   int64_t timestamp;
@@ -84,7 +77,7 @@ TEST(Ros2Bag, CdrRoundTripExactInRecordTimeOrderAcrossTopics) {
   EXPECT_EQ(detectFormat(dir), RecordingFormat::kRos2Bag);
   auto src = openRecording(dir);
   ASSERT_EQ(src->topics().size(), 2u);
-  const auto got = readAll(*src);
+  const auto got = readAllScans(*src);
   ASSERT_EQ(got.size(), 12u);
   EXPECT_EQ(src->skips().total(), 0);
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -100,7 +93,7 @@ TEST(Ros2Bag, CdrRoundTripExactInRecordTimeOrderAcrossTopics) {
   SourceOptions opt;
   opt.topics = {"rear/scan"};
   opt.clock = Clock::kRecordTime;
-  const auto rear = readAll(*openRecording(dir + "/bag_0.db3", opt));
+  const auto rear = readAllScans(dir + "/bag_0.db3", opt);
   ASSERT_EQ(rear.size(), 4u);
   EXPECT_EQ(rear[1].stamp_ns, want[3].header_stamp_ns + 2000);
 }
@@ -128,7 +121,7 @@ TEST(Ros2Bag, BadMessagesAreCountedSkips) {
   SourceOptions opt;
   opt.quiet = true;
   auto src = openRecording(dir, opt);
-  const auto got = readAll(*src);
+  const auto got = readAllScans(*src);
   ASSERT_EQ(got.size(), 3u);
   EXPECT_EQ(src->skips().count(skip_reason::kLengthMismatch), 1);
   EXPECT_EQ(src->skips().count(skip_reason::kMalformed), 1);
@@ -172,7 +165,7 @@ TEST(Ros2Bag, MissingCorruptAndCompressedBagsAreClearErrors) {
   try {
     auto src = openRecording(half);
     SourceOptions q;
-    readAll(*src);
+    readAllScans(*src);
     EXPECT_LE(src->skips().total(), 1);
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bag_0.db3"), std::string::npos) << e.what();
@@ -238,7 +231,7 @@ TEST(Rawlog, WriterThenReaderIsExactIncludingNegativeAndAsymmetricFans) {
   EXPECT_EQ(detectFormat(path), RecordingFormat::kMrptRawlog);
   auto src = openRecording(path);
   ASSERT_EQ(src->topics().size(), 2u);
-  const auto got = readAll(*src);
+  const auto got = readAllScans(*src);
   ASSERT_EQ(got.size(), want.size());
   EXPECT_EQ(src->skips().total(), 0);
   for (std::size_t k = 0; k < got.size(); ++k) {
@@ -261,7 +254,7 @@ TEST(Rawlog, WriterThenReaderIsExactIncludingNegativeAndAsymmetricFans) {
   }
   SourceOptions opt;
   opt.topics = {"back"};
-  EXPECT_EQ(readAll(*openRecording(path, opt)).size(), 3u);
+  EXPECT_EQ(readAllScans(path, opt).size(), 3u);
   opt.topics = {"side"};
   EXPECT_THROW(openRecording(path, opt), InputError);
 }
@@ -283,7 +276,7 @@ TEST(Rawlog, CorruptOrTruncatedRawlogKeepsWhatCameBefore) {
   SourceOptions opt;
   opt.quiet = true;
   auto src = openRecording(cut, opt);
-  const std::size_t n = readAll(*src).size();
+  const std::size_t n = readAllScans(*src).size();
   EXPECT_GE(n, 4u);
   EXPECT_LE(n, 6u);
   EXPECT_EQ(src->skips().total(), 1) << src->skips().summary();
@@ -292,7 +285,7 @@ TEST(Rawlog, CorruptOrTruncatedRawlogKeepsWhatCameBefore) {
   const std::string corrupt = dir + "/corrupt.rawlog";
   fixtures::writeBytes(corrupt, bad);
   auto src2 = openRecording(corrupt, opt);
-  const std::size_t m = readAll(*src2).size();
+  const std::size_t m = readAllScans(*src2).size();
   EXPECT_GE(m, 4u);  // the observations before the damage
   EXPECT_LT(m, 10u);
   EXPECT_EQ(src2->skips().count(skip_reason::kCorruptFile), 1);

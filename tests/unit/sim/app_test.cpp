@@ -94,17 +94,12 @@ TEST(SimApp, BagHoldsTheSameScansAsTheLcmLog) {
   const std::string dir = testing::makeTempDir("sim_bag");
   sim("--scenario faults --run 1 --duration 12", dir);
   const site::Site site = site::loadSite(dir + "/site.yaml");
-  std::vector<sensors::Scan> from_log, from_bag;
-  {
-    auto src = sensors::openRecording(dir + "/scans.lcmlog");
-    sensors::Scan s;
-    while (src->next(s)) from_log.push_back(s);
-  }
+  const std::vector<sensors::Scan> from_log = sensors::readAllScans(dir + "/scans.lcmlog");
+  std::vector<sensors::Scan> from_bag;
   {
     auto src = sensors::openRecording(dir + "/scans.bag");
     EXPECT_EQ(src->describe().find("ROS 1"), 0u) << src->describe();
-    sensors::Scan s;
-    while (src->next(s)) from_bag.push_back(s);
+    from_bag = sensors::readAllScans(*src);
     EXPECT_EQ(src->skips().total(), 0);
   }
   ASSERT_EQ(from_bag.size(), from_log.size());
