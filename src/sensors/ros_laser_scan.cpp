@@ -34,45 +34,67 @@ bool readFloats(ByteReader& r, uint32_t count, bool swap, std::vector<float>& ou
   return true;
 }
 
-}  // namespace
+/// What sets the two LaserScan wire formats apart (the fields and their
+/// order are the same). CDR, unlike ROS 1: no seq in the header, 4-byte fields
+/// aligned counting from byte 4, a NUL-terminated frame_id, signed seconds,
+/// up to 7 bytes of padding at the end, either byte order.
+struct Wire {
+  const char* name;        ///< starts every error: "LaserScan", "CDR LaserScan"
+  const char* array_word;  ///< "array" (ROS 1), "sequence" (CDR)
+  bool cdr = false;
+  bool swap = false;       ///< big-endian CDR
+};
 
-bool decodeRos1LaserScan(const uint8_t* data, std::size_t size, Scan& out, LaserScanExtras& extras,
-                         std::string& error) {
-  ByteReader r(data, size);
+/// Decodes the message that `r` holds from its header on (for CDR: after the
+/// 4-byte encapsulation header).
+bool decodeLaserScan(ByteReader& r, const Wire& w, Scan& out, LaserScanExtras& extras, std::string& error) {
+  const std::string name = w.name;
+  auto u32 = [&](uint32_t& v) {
+    if (w.cdr && !r.align(4, 4)) return false;
+    if (!r.read(v)) return false;
+    if (w.swap) v = __builtin_bswap32(v);
+    return true;
+  };
   uint32_t seq = 0, sec = 0, nsec = 0, frame_len = 0;
-  if (!r.read(seq) || !r.read(sec) || !r.read(nsec) || !r.read(frame_len)) {
-    error = "LaserScan header is cut short (" + std::to_string(size) + " bytes)";
+  if ((!w.cdr && !u32(seq)) || !u32(sec) || !u32(nsec) || !u32(frame_len)) {
+    error = name + " header is cut short (" + std::to_string(r.size()) + " bytes)";
     return false;
   }
   const uint8_t* frame = nullptr;
   if (!r.readBytes(frame_len, frame)) {
-    error = "LaserScan frame_id length " + std::to_string(frame_len) + " runs past the message";
+    error = name + " frame_id length " + std::to_string(frame_len) + " runs past the message";
     return false;
   }
   float f[7];
   for (float& v : f) {
-    if (!r.read(v)) {
-      error = "LaserScan is cut short in its angle/range fields";
+    uint32_t u = 0;
+    if (!u32(u)) {
+      error = name + " is cut short in its angle/range fields";
       return false;
     }
+    std::memcpy(&v, &u, 4);
   }
   uint32_t n = 0;
-  if (!r.read(n) || !readFloats(r, n, false, out.ranges_m)) {
-    error = "LaserScan ranges array (" + std::to_string(n) + " values) runs past the message";
+  if (!u32(n) || !readFloats(r, n, w.swap, out.ranges_m)) {
+    error = name + " ranges " + w.array_word + " (" + std::to_string(n) + " values) runs past the message";
     return false;
   }
   uint32_t ni = 0;
-  if (!r.read(ni) || !readFloats(r, ni, false, out.intensities)) {
-    error = "LaserScan intensities array (" + std::to_string(ni) + " values) runs past the message";
+  if (!u32(ni) || !readFloats(r, ni, w.swap, out.intensities)) {
+    error = name + " intensities " + w.array_word + " (" + std::to_string(ni) + " values) runs past the message";
     return false;
   }
-  if (r.remaining() != 0) {
-    error = "LaserScan has " + std::to_string(r.remaining()) + " trailing bytes";
+  // CDR serializers may pad the end to 4 or 8 bytes; more than that is not a LaserScan.
+  if (r.remaining() > (w.cdr ? 7u : 0u)) {
+    error = name + " has " + std::to_string(r.remaining()) + " trailing bytes";
     return false;
   }
+  // A CDR string length counts its NUL terminator.
+  std::size_t flen = frame_len;
+  if (w.cdr && flen > 0 && frame[flen - 1] == 0) --flen;
   extras.header_seq = seq;
-  extras.frame_id.assign(reinterpret_cast<const char*>(frame), frame_len);
-  out.header_stamp_ns = rosTimeToNs(sec, nsec);
+  extras.frame_id.assign(reinterpret_cast<const char*>(frame), flen);
+  out.header_stamp_ns = rosTimeToNs(w.cdr ? int64_t{static_cast<int32_t>(sec)} : int64_t{sec}, nsec);
   out.angle_min_rad = f[0];
   extras.angle_max_rad = f[1];
   out.angle_increment_rad = f[2];
@@ -81,6 +103,29 @@ bool decodeRos1LaserScan(const uint8_t* data, std::size_t size, Scan& out, Laser
   out.range_min_m = f[5];
   out.range_max_m = f[6];
   return true;
+}
+
+/// Writes the fields after frame_id (both formats: 4-byte aligned there).
+void encodeLaserScanFields(ByteWriter& w, const Scan& s) {
+  w.write(s.angle_min_rad);
+  w.write(angleMaxOf(s));
+  w.write(s.angle_increment_rad);
+  w.write(0.0f);  // time_increment: unknown
+  w.write(s.scan_time_s);
+  w.write(s.range_min_m);
+  w.write(s.range_max_m);
+  w.write(static_cast<uint32_t>(s.ranges_m.size()));
+  w.writeBytes(s.ranges_m.data(), 4 * s.ranges_m.size());
+  w.write(static_cast<uint32_t>(s.intensities.size()));
+  w.writeBytes(s.intensities.data(), 4 * s.intensities.size());
+}
+
+}  // namespace
+
+bool decodeRos1LaserScan(const uint8_t* data, std::size_t size, Scan& out, LaserScanExtras& extras,
+                         std::string& error) {
+  ByteReader r(data, size);
+  return decodeLaserScan(r, Wire{"LaserScan", "array"}, out, extras, error);
 }
 
 std::vector<uint8_t> encodeRos1LaserScan(const Scan& s, const std::string& frame_id, uint32_t header_seq) {
@@ -93,17 +138,7 @@ std::vector<uint8_t> encodeRos1LaserScan(const Scan& s, const std::string& frame
   w.write(static_cast<uint32_t>(stamp % 1000000000LL));
   w.write(static_cast<uint32_t>(frame_id.size()));
   w.writeString(frame_id);
-  w.write(s.angle_min_rad);
-  w.write(angleMaxOf(s));
-  w.write(s.angle_increment_rad);
-  w.write(0.0f);  // time_increment: unknown
-  w.write(s.scan_time_s);
-  w.write(s.range_min_m);
-  w.write(s.range_max_m);
-  w.write(static_cast<uint32_t>(s.ranges_m.size()));
-  w.writeBytes(s.ranges_m.data(), 4 * s.ranges_m.size());
-  w.write(static_cast<uint32_t>(s.intensities.size()));
-  w.writeBytes(s.intensities.data(), 4 * s.intensities.size());
+  encodeLaserScanFields(w, s);
   return buf;
 }
 
@@ -121,73 +156,13 @@ bool decodeCdrLaserScan(const uint8_t* data, std::size_t size, Scan& out, LaserS
     error = "unsupported CDR encapsulation " + std::to_string(encap[0]) + " " + std::to_string(encap[1]);
     return false;
   }
-  const bool swap = encap[1] == 0;  // 0 = CDR big-endian, 1 = little-endian
-  const std::size_t origin = 4;     // alignment counts from after the header
-  auto u32 = [&](uint32_t& v) {
-    if (!r.align(4, origin) || !r.read(v)) return false;
-    if (swap) v = __builtin_bswap32(v);
-    return true;
-  };
-  auto f32 = [&](float& v) {
-    uint32_t u;
-    if (!u32(u)) return false;
-    std::memcpy(&v, &u, 4);
-    return true;
-  };
-  uint32_t sec = 0, nsec = 0, frame_len = 0;
-  if (!u32(sec) || !u32(nsec) || !u32(frame_len)) {
-    error = "CDR LaserScan header is cut short (" + std::to_string(size) + " bytes)";
-    return false;
-  }
-  const uint8_t* frame = nullptr;
-  if (!r.readBytes(frame_len, frame)) {
-    error = "CDR LaserScan frame_id length " + std::to_string(frame_len) + " runs past the message";
-    return false;
-  }
-  float f[7];
-  for (float& v : f) {
-    if (!f32(v)) {
-      error = "CDR LaserScan is cut short in its angle/range fields";
-      return false;
-    }
-  }
-  uint32_t n = 0;
-  if (!u32(n) || !readFloats(r, n, swap, out.ranges_m)) {
-    error = "CDR LaserScan ranges sequence (" + std::to_string(n) + " values) runs past the message";
-    return false;
-  }
-  uint32_t ni = 0;
-  if (!u32(ni) || !readFloats(r, ni, swap, out.intensities)) {
-    error = "CDR LaserScan intensities sequence (" + std::to_string(ni) + " values) runs past the message";
-    return false;
-  }
-  // CDR serializers may pad the end to 4 or 8 bytes; more than that is not a LaserScan.
-  if (r.remaining() > 7) {
-    error = "CDR LaserScan has " + std::to_string(r.remaining()) + " trailing bytes";
-    return false;
-  }
-  // The string length counts its NUL terminator.
-  std::size_t flen = frame_len;
-  if (flen > 0 && frame[flen - 1] == 0) --flen;
-  extras.header_seq = 0;
-  extras.frame_id.assign(reinterpret_cast<const char*>(frame), flen);
-  out.header_stamp_ns = rosTimeToNs(static_cast<int32_t>(sec), nsec);
-  out.angle_min_rad = f[0];
-  extras.angle_max_rad = f[1];
-  out.angle_increment_rad = f[2];
-  extras.time_increment_s = f[3];
-  out.scan_time_s = f[4];
-  out.range_min_m = f[5];
-  out.range_max_m = f[6];
-  return true;
+  // 0 = CDR big-endian, 1 = little-endian.
+  return decodeLaserScan(r, Wire{"CDR LaserScan", "sequence", true, encap[1] == 0}, out, extras, error);
 }
 
 std::vector<uint8_t> encodeCdrLaserScan(const Scan& s, const std::string& frame_id) {
   std::vector<uint8_t> buf = {0, 1, 0, 0};
   ByteWriter w(buf);
-  auto pad4 = [&] {
-    while ((buf.size() - 4) % 4 != 0) buf.push_back(0);
-  };
   const int64_t stamp = headerStampOf(s);
   int64_t sec = stamp / 1000000000LL, nsec = stamp % 1000000000LL;
   if (nsec < 0) {
@@ -199,18 +174,8 @@ std::vector<uint8_t> encodeCdrLaserScan(const Scan& s, const std::string& frame_
   w.write(static_cast<uint32_t>(frame_id.size() + 1));
   w.writeString(frame_id);
   buf.push_back(0);
-  pad4();
-  w.write(s.angle_min_rad);
-  w.write(angleMaxOf(s));
-  w.write(s.angle_increment_rad);
-  w.write(0.0f);
-  w.write(s.scan_time_s);
-  w.write(s.range_min_m);
-  w.write(s.range_max_m);
-  w.write(static_cast<uint32_t>(s.ranges_m.size()));
-  w.writeBytes(s.ranges_m.data(), 4 * s.ranges_m.size());
-  w.write(static_cast<uint32_t>(s.intensities.size()));
-  w.writeBytes(s.intensities.data(), 4 * s.intensities.size());
+  while ((buf.size() - 4) % 4 != 0) buf.push_back(0);  // align the floats
+  encodeLaserScanFields(w, s);
   return buf;
 }
 
