@@ -36,6 +36,7 @@ BackgroundOptions BackgroundOptions::fromMap(StrictMap& m) {
   o.absorb_after_s = m.get<double>("absorb_after_s", o.absorb_after_s);
   o.forget_after_s = m.get<double>("forget_after_s", o.forget_after_s);
   o.candidate_reset_s = m.get<double>("candidate_reset_s", o.candidate_reset_s);
+  o.flicker_flips = m.get<int>("flicker_flips", o.flicker_flips);
   o.neighbour_beams = m.get<int>("neighbour_beams", o.neighbour_beams);
   o.max_dt_s = m.get<double>("max_dt_s", o.max_dt_s);
   m.finish();
@@ -56,6 +57,7 @@ void BackgroundOptions::validate(const std::string& where) const {
   if (!(absorb_after_s > 0)) fail("absorb_after_s must be > 0");
   if (!(forget_after_s > 0)) fail("forget_after_s must be > 0");
   if (!(candidate_reset_s > 0)) fail("candidate_reset_s must be > 0");
+  if (flicker_flips < 0) fail("flicker_flips must be >= 0");
   if (neighbour_beams < 0 || neighbour_beams > 8) fail("neighbour_beams must be in [0, 8]");
   if (!(max_dt_s > 0)) fail("max_dt_s must be > 0");
 }
@@ -73,6 +75,7 @@ void BackgroundModel::init(const sensors::Scan& scan) {
   modes_.assign(beams_, {});
   for (auto& m : modes_) m.reserve(static_cast<std::size_t>(options_.modes_per_beam));
   limit_m_.assign(beams_, kNaN);
+  had_return_.assign(beams_, 1);
 }
 
 double BackgroundModel::tolerance(const RangeMode& m, double r) const {
@@ -99,7 +102,9 @@ void BackgroundModel::update(const sensors::Scan& scan) {
   const double beta = 1.0 - std::exp(-dt_s / options_.presence_tau_s);
   for (std::size_t i = 0; i < beams_; ++i) {
     const float r = scan.ranges_m[i];
-    updateBeam(i, r, scan.isReturn(i), dt_s, beta);
+    const bool has_return = scan.isReturn(i);
+    updateBeam(i, r, has_return, dt_s, beta);
+    had_return_[i] = has_return ? 1 : 0;
   }
   refreshLimits();
 }
@@ -141,6 +146,7 @@ void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double
       m.presence += static_cast<float>(beta * (1.0 - m.presence));
       m.seen_s += static_cast<float>(dt_s);
       m.miss_s = 0.0f;
+      if (!m.noReturn() && !had_return_[i]) ++m.flips;
       if (!m.noReturn()) {
         const double a = options_.mean_alpha;
         const double d = static_cast<double>(r) - m.range_m;
@@ -151,7 +157,10 @@ void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double
     } else if (miss) {
       m.presence *= static_cast<float>(1.0 - beta);
       m.miss_s += static_cast<float>(dt_s);
-      if (!m.background && m.miss_s >= options_.candidate_reset_s) m.seen_s = 0.0f;
+      if (!m.background && m.miss_s >= options_.candidate_reset_s) {
+        m.seen_s = 0.0f;
+        m.flips = 0;
+      }
     }
   }
 
@@ -206,7 +215,22 @@ void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double
       }
       if (!behind) m.background = true;
     }
+    if (!m.background && !m.noReturn() && options_.flicker_flips > 0 && m.flips >= options_.flicker_flips) {
+      bool surface_behind = false;  // only open space behind it?
+      for (const RangeMode& b : modes)
+        if (b.background && !b.noReturn() && b.range_m > m.range_m + tolerance(m, m.range_m)) surface_behind = true;
+      if (!surface_behind && continuesBackground(i, m)) m.background = true;
+    }
   }
+}
+
+bool BackgroundModel::continuesBackground(std::size_t i, const RangeMode& m) const {
+  for (std::size_t j : {i - 1, i + 1}) {
+    if (j >= beams_) continue;  // i - 1 wraps for i = 0
+    for (const RangeMode& n : modes_[j])
+      if (n.background && !n.noReturn() && std::abs(n.range_m - m.range_m) <= tolerance(n, n.range_m)) return true;
+  }
+  return false;
 }
 
 void BackgroundModel::refreshLimits() {

@@ -15,6 +15,12 @@
 ///    background, and why a person standing still for less than
 ///    absorb_after_s stays foreground: a static person and a static chair
 ///    look the same to one beam, so time is the only honest discriminator.
+///  - flicker: it lies in front of nothing but the no-return mode, continues
+///    a background surface of a neighbouring beam (same range), and keeps
+///    alternating with no-return, scan after scan (flicker_flips times
+///    without a pause of candidate_reset_s). That is a dark patch of a wall
+///    near range_max that returns in only some scans. A person far away
+///    flickers too, but stands in front of the wall, not in it.
 /// Occlusion is not evidence against a surface (a return in front of it says
 /// nothing about it); only a return *behind* it, or no return at all, is.
 /// A background mode contradicted and not hit for forget_after_s is dropped
@@ -68,6 +74,9 @@ struct BackgroundOptions {
   /// A candidate (not yet background) contradicted for this long restarts:
   /// its absorb clock goes back to zero (the object left) [s].
   double candidate_reset_s = 3.0;
+  /// Returns after a no-return (in this beam) for a surface in front of open
+  /// space to become background; 0: never.
+  int flicker_flips = 150;
   /// Beams on each side whose nearest background also bounds foreground
   /// (mixed pixels at edges).
   int neighbour_beams = 1;
@@ -97,6 +106,7 @@ struct RangeMode {
   float presence = 0.0f;     ///< in [0, 1]
   float seen_s = 0.0f;       ///< total time hit [s]
   float miss_s = 0.0f;       ///< time contradicted since the last hit [s]
+  int flips = 0;             ///< hits right after a no-return, since the last reset
   bool background = false;
   bool noReturn() const { return std::isinf(range_m); }
 };
@@ -149,6 +159,8 @@ class BackgroundModel {
   double tolerance(const RangeMode& m, double r) const;
   void updateBeam(std::size_t i, float r, bool has_return, double dt_s, double beta);
   void refreshLimits();
+  /// A neighbouring beam has a background surface at m's range.
+  bool continuesBackground(std::size_t i, const RangeMode& m) const;
 
   BackgroundOptions options_;
   std::string sensor_;
@@ -159,6 +171,8 @@ class BackgroundModel {
   int64_t last_stamp_ns_ = 0;
   int64_t scans_ = 0;
   std::vector<std::vector<RangeMode>> modes_;
+  /// Per beam: the previous scan had a return.
+  std::vector<uint8_t> had_return_;
   /// Per beam: nearest background range minus its tolerance (+inf for open
   /// space, NaN when none), cached after each update.
   std::vector<float> limit_m_;

@@ -47,6 +47,10 @@ TEST(CalibrateRealBag, TrackingWithTheCalibratedSiteGivesOneTrackPerWalker) {
   EXPECT_LE(good.max_concurrent, 3);
   EXPECT_LT(good.max_concurrent, bad.max_concurrent);
   EXPECT_LT(good.unique_tracks, bad.unique_tracks);
+  // Issue 5: no confirmed track on static structure for more than 1 s
+  // (a static-sensor recording: the robot is parked). 0.08 s today.
+  std::printf("calibrated: longest stay on static structure %.2f s\n", good.max_on_static_s);
+  EXPECT_LT(good.max_on_static_s, 1.0);
 }
 
 }  // namespace

@@ -92,12 +92,11 @@ TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {
     std::cout << b << ": " << jsonNumber(r.summary, "unique_tracks") << " tracks, longest on static structure " << s
               << " s, " << jsonNumber(r.summary, "scans") << " scans in " << jsonNumber(r.summary, "wall_s") << " s\n";
     EXPECT_GE(s, 0.0);
-    // Issue 5 asks < 1 s: reached on corridor (0), populated_1/2 (0.93 s)
-    // and populated_3 (0.67 s); not on stationary_legs (2.2 s: tracks by
-    // the far wall near the sensor's 5.6 m range limit). Guarded at the
-    // level reached.
-    const bool short_of_target = std::string(b).find("stationary_legs") != std::string::npos;
-    EXPECT_LT(s, short_of_target ? 2.5 : 1.0) << b;
+    // Issue 5 asks < 1 s. stationary_legs' far wall has a dark patch at
+    // 5.4 m (range max 5.6 m) that returns every other scan: it held a
+    // track for 35 s (2.1 s of it within 0.12 m of the background) until
+    // the background model learnt flickering wall patches (0.60 s now).
+    EXPECT_LT(s, 1.0) << b;
     EXPECT_GT(jsonNumber(r.summary, "unique_tracks"), 0) << b;
   }
   if (ran == 0) GTEST_SKIP() << "no ROS 1 recordings";

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "common/error.h"
@@ -180,6 +181,71 @@ TEST(BackgroundModel, NoReturnBeamsAreNeverForegroundAndOpenSpaceIsBackground) {
   }
   m.classify(scan, st);
   for (auto s : st) EXPECT_NE(s, BeamState::kForeground);
+}
+
+/// A wall at 5.4 m (range_max 5.6 m) across beams 0-19 whose beams 8-11 (a
+/// dark patch) return only every other scan, and beams 30-33 seeing
+/// something at 5.3 m in open space that flickers the same way.
+sensors::Scan flickerScan(int k, bool patch, bool far_thing) {
+  sensors::Scan s;
+  s.sensor = "far";
+  s.stamp_ns = static_cast<int64_t>(k) * kDtNs;
+  s.angle_min_rad = -0.35f;
+  s.angle_increment_rad = 0.0175f;
+  s.range_max_m = 5.6f;
+  s.ranges_m.assign(40, std::numeric_limits<float>::infinity());
+  for (int i = 0; i < 20; ++i) s.ranges_m[static_cast<std::size_t>(i)] = 5.4f;
+  for (int i = 8; i < 12; ++i) s.ranges_m[static_cast<std::size_t>(i)] = patch ? 5.38f : std::nanf("");
+  for (int i = 30; i < 34; ++i)
+    if (far_thing) s.ranges_m[static_cast<std::size_t>(i)] = 5.3f;
+  return s;
+}
+
+int foregroundIn(const std::vector<BeamState>& st, int from, int to) {
+  int n = 0;
+  for (int i = from; i < to; ++i) n += st[static_cast<std::size_t>(i)] == BeamState::kForeground;
+  return n;
+}
+
+TEST(BackgroundModel, AFlickeringPatchOfAWallBecomesBackgroundAFlickeringThingInOpenSpaceDoesNot) {
+  BackgroundModel m;  // flicker_flips 150
+  std::vector<BeamState> st;
+  int patch_fg_early = 0, patch_fg_late = 0, far_fg_late = 0;
+  for (int k = 0; k < 600; ++k) {  // 60 s, both flicker at 50 %
+    const bool on = k % 2 == 0;
+    m.classifyAndUpdate(flickerScan(k, on, on), st);
+    if (!on) continue;
+    if (k >= 100 && k < 200) patch_fg_early += foregroundIn(st, 8, 12);
+    if (k >= 400) patch_fg_late += foregroundIn(st, 8, 12);
+    if (k >= 400) far_fg_late += foregroundIn(st, 30, 34);
+  }
+  // Beams 8 and 11 are background already next to the wall (mixed-pixel
+  // rule); 9 and 10 are not, until the patch has flickered 150 times.
+  EXPECT_EQ(patch_fg_early, 50 * 2) << "before 150 flips the patch is not background yet";
+  EXPECT_EQ(patch_fg_late, 0) << "after 150 flips (30 s) the dark patch of the wall is background";
+  EXPECT_EQ(far_fg_late, 100 * 4) << "a flickering thing in open space (a person far away) stays foreground";
+
+  // People walking through a dark patch, one every 4 s: the pauses restart
+  // the count, so the patch never becomes background.
+  BackgroundModel walk;
+  int walk_fg_late = 0;
+  for (int k = 0; k < 1200; ++k) {
+    const bool on = k % 40 < 6 && k % 2 == 0;
+    walk.classifyAndUpdate(flickerScan(k, on, false), st);
+    if (on && k >= 1000) walk_fg_late += foregroundIn(st, 8, 12);
+  }
+  EXPECT_EQ(walk_fg_late, 15 * 2);
+
+  BackgroundOptions off;
+  off.flicker_flips = 0;
+  BackgroundModel never(off);
+  int never_fg_late = 0;
+  for (int k = 0; k < 600; ++k) {
+    const bool on = k % 2 == 0;
+    never.classifyAndUpdate(flickerScan(k, on, false), st);
+    if (on && k >= 400) never_fg_late += foregroundIn(st, 8, 12);
+  }
+  EXPECT_EQ(never_fg_late, 100 * 2) << "flicker_flips 0 turns the rule off";
 }
 
 TEST(BackgroundModel, SaveAndLoadGiveTheSameClassification) {
