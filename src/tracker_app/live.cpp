@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/detections_t.hpp>
@@ -122,7 +123,24 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   }
   std::unique_ptr<TracksCsvWriter> csv;
   if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv);
+  // When every sensor goes quiet the whole reorder window is released at
+  // once (~25 updates per second of window per sensor). Published back to
+  // back, LCM 1.3.1's UDP receivers (lcm-logger) drop most of such a burst,
+  // so a released backlog goes out at most one message per kDrainGapUs.
+  constexpr int64_t kDrainGapUs = 2000;
+  bool draining = false;
+  int64_t last_publish_us = 0;
+  auto drain = [&] {
+    draining = true;
+    pipe.flush();
+    draining = false;
+  };
   pipe.on_update = [&](const UpdateEvent& ev) {
+    if (draining) {
+      const int64_t wait_us = last_publish_us + kDrainGapUs - wallUtime();
+      if (wait_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait_us));
+    }
+    last_publish_us = wallUtime();
     const std::vector<uint8_t> buf = encodeTracks(ev.stamp_ns, ev.update_seq, *ev.tracks, site);
     lcm.publish("TRACKS", buf.data(), static_cast<unsigned int>(buf.size()));
     ++result.tracks_published;
@@ -154,7 +172,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
       seen_before = seen;
       last_msg_us = wallUtime();
     } else if (pipe.pending() > 0 && wallUtime() - last_msg_us > window_us) {
-      pipe.flush();  // everyone went quiet: do not hold the last scans back
+      drain();  // everyone went quiet: do not hold the last scans back
     }
     if (wallUtime() - last_status_us >= static_cast<int64_t>(o.status_period_s * 1e6)) {
       const int64_t t = wallUtime();
@@ -196,7 +214,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
       }
     }
   }
-  pipe.flush();
+  drain();
   if (csv) csv->close();
   result.updates = pipe.updates();
   result.unique_tracks = pipe.tracker().stats().confirmed_ever;

@@ -47,11 +47,10 @@ constexpr double kSceneS = 12.0;
 // Each node paces its own replay from when it started, and starting one takes
 // up to ~2 s on a loaded 2-core machine: the reorder window covers that skew.
 constexpr double kReorderS = 3.0;
-// When every node has ended, the tracker releases its reorder window at once:
-// a burst of kReorderS x 25 TRACKS messages within a millisecond, most of
-// which LCM 1.3.1's receivers (lcm-logger) drop. Figures are taken up to
-// here (scene time).
-constexpr double kUntilS = kLeadInS + kSceneS - kReorderS - 0.2;
+// When every node has ended, the tracker releases its reorder window at
+// once (kReorderS x 25 updates); it paces that backlog so that none is lost,
+// and the figures are taken over the whole scene.
+constexpr double kUntilS = kLeadInS + kSceneS;
 
 std::string bin(const std::string& app) { return testing::binDir() + "/laflector-" + app; }
 
@@ -68,7 +67,7 @@ const std::string& recordingDir() {
 // An LCM URL of this test process (other tests run in parallel).
 std::string udpmUrl(int ttl) {
   return "udpm://239.255.76.68:" + std::to_string(7000 + getpid() % 2000) + "?ttl=" + std::to_string(ttl) +
-         "&recv_buf_size=4194304";  // a larger socket buffer for the bursts (see kUntilS)
+         "&recv_buf_size=4194304";  // a larger socket buffer for bursts
 }
 
 // Events of one channel of an LCM log whose utime lies in [t0_s, t1_s) of the
@@ -242,19 +241,13 @@ void expectLikeOffline(const Published& p) {
   // Every scan crossed the network (SCAN_ recorded on the tracker's host).
   EXPECT_EQ(p.scans.at("SCAN_room_west") + p.scans.at("SCAN_room_east"), off.scans);
   // The tracks are the offline run's (same stamps, ids, positions), one
-  // TRACKS message per update (all of them up to kUntilS, some of the final
-  // burst).
+  // TRACKS message per update, none lost (the final release of the reorder
+  // window included).
   ASSERT_FALSE(p.tracks.empty());
-  const int64_t epoch_us = sim::Scenario{}.epoch_ns / 1000;
   std::set<int64_t> seqs;
-  int64_t last_seq_before = 0;
-  for (const auto& m : p.tracks) {
-    seqs.insert(m.update_seq);
-    if ((m.utime - epoch_us) * 1e-6 <= kUntilS) last_seq_before = std::max(last_seq_before, m.update_seq);
-  }
-  EXPECT_GT(last_seq_before, off.updates - static_cast<int64_t>(kReorderS * 25) - 10);
-  for (int64_t q = 1; q <= last_seq_before; ++q) EXPECT_TRUE(seqs.count(q)) << "TRACKS update " << q << " lost";
-  EXPECT_LE(*seqs.rbegin(), off.updates);
+  for (const auto& m : p.tracks) seqs.insert(m.update_seq);
+  for (int64_t q = 1; q <= off.updates; ++q) EXPECT_TRUE(seqs.count(q)) << "TRACKS update " << q << " lost";
+  EXPECT_EQ(static_cast<int64_t>(seqs.size()), off.updates);
   EXPECT_GE(fractionMatchingOffline(p.confirmed, off), 0.98);
   // And right: two people, two identities, close to the ground truth.
   EXPECT_EQ(ids(p.confirmed).size(), 2u);
