@@ -34,3 +34,5 @@ lifecycle:
   duplicate_speed_diff_mps: 0.6
   duplicate_time_s: 0.3
   birth_exclusion_m: 0.35
+  beside_distance_m: 0.5          # a weak detection this close to a confirmed track is its (0 = off)
+  beside_confirm_likelihood: 0.65 # weak: below this (a lone leg scores <= 0.6)

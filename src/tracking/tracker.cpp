@@ -128,6 +128,21 @@ struct Tracker::Impl {
     return false;
   }
 
+  /// A weak detection (below beside_confirm_likelihood: a lone leg) within
+  /// beside_distance_m of a confirmed track seen just now is taken as part of
+  /// that person's outline (a trolley, a bag, an arm, a fragment): it may
+  /// update an established track but neither starts nor feeds a tentative
+  /// one. A second person there is born once the detector sees them whole.
+  bool claimedByEstablished(const Measurement& m, int64_t t_ns) const {
+    const auto& L = opt.lifecycle;
+    if (L.beside_distance_m <= 0.0 || m.likelihood >= L.beside_confirm_likelihood) return false;
+    for (const Track& u : tracks)
+      if (u.established() && seconds(t_ns - u.last_seen_ns) <= L.coast_after_s &&
+          (u.filter->mean().head<2>() - m.z_m).norm() < L.beside_distance_m)
+        return true;
+    return false;
+  }
+
   void applyHit(Track& t, const Measurement& m, const Eigen::Matrix2d& R, int64_t stamp) {
     t.filter->update(m.z_m, R);
     t.filter->clampSpeed(opt.motion.max_speed_mps);
@@ -228,6 +243,9 @@ struct Tracker::Impl {
       std::vector<char> meas_used(ms.size(), 0);
       for (std::size_t j = 0; j < ms.size(); ++j) meas_used[j] = ms[j].sensor != sensor;
       for (int stage = 0; stage < 2; ++stage) {
+        if (stage == 1)  // what established tracks left: weak detections beside one are theirs
+          for (std::size_t j = 0; j < ms.size(); ++j)
+            if (!meas_used[j] && claimedByEstablished(ms[j], t_ns)) meas_used[j] = 1;
         std::vector<int> rows, cols;
         for (std::size_t i = 0; i < tracks.size(); ++i)
           if (tracks[i].established() == (stage == 0)) rows.push_back(static_cast<int>(i));

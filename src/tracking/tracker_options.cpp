@@ -81,6 +81,8 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.duplicate_speed_diff_mps = m->get("duplicate_speed_diff_mps", l.duplicate_speed_diff_mps);
     l.duplicate_time_s = m->get("duplicate_time_s", l.duplicate_time_s);
     l.birth_exclusion_m = m->get("birth_exclusion_m", l.birth_exclusion_m);
+    l.beside_distance_m = m->get("beside_distance_m", l.beside_distance_m);
+    l.beside_confirm_likelihood = m->get("beside_confirm_likelihood", l.beside_confirm_likelihood);
     m->finish();
     if (l.confirm_hits < 1) throw ConfigError(m->where() + ": confirm_hits must be >= 1");
     nonNegative(l.confirm_min_age_s, "confirm_min_age_s", m->where());
@@ -96,6 +98,8 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     positive(l.max_position_sigma_m, "max_position_sigma_m", m->where());
     nonNegative(l.duplicate_distance_m, "duplicate_distance_m", m->where());
     nonNegative(l.birth_exclusion_m, "birth_exclusion_m", m->where());
+    nonNegative(l.beside_distance_m, "beside_distance_m", m->where());
+    nonNegative(l.beside_confirm_likelihood, "beside_confirm_likelihood", m->where());
   }
   root.finish();
   return o;
@@ -140,7 +144,9 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  duplicate_distance_m: " << l.duplicate_distance_m << "\n"
     << "  duplicate_speed_diff_mps: " << l.duplicate_speed_diff_mps << "\n"
     << "  duplicate_time_s: " << l.duplicate_time_s << "\n"
-    << "  birth_exclusion_m: " << l.birth_exclusion_m << "\n";
+    << "  birth_exclusion_m: " << l.birth_exclusion_m << "\n"
+    << "  beside_distance_m: " << l.beside_distance_m << "\n"
+    << "  beside_confirm_likelihood: " << l.beside_confirm_likelihood << "\n";
   return s.str();
 }
 

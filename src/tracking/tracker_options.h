@@ -83,6 +83,18 @@ struct LifecycleOptions {
   double duplicate_time_s = 0.3;
   /// No new track is born this close to an existing confirmed track [m].
   double birth_exclusion_m = 0.35;
+  /// A weak detection (person likelihood below beside_confirm_likelihood)
+  /// this close to a confirmed track seen just now (within coast_after_s)
+  /// belongs to that track: it may update an established track but neither
+  /// starts nor feeds a tentative one [m] (0 = off). A leg-sized blob beside
+  /// a tracked person without a partner leg is most often part of that
+  /// person's outline (a trolley, a bag, an arm) or a fragment of it (seen
+  /// on counting_example8: a second, rigidly attached track for 2-4 s); a
+  /// second person there is born once the detector sees them whole (two legs
+  /// or a body-wide cluster).
+  double beside_distance_m = 0.5;
+  /// The heuristic detector's lone legs score at most single_leg_factor (0.6).
+  double beside_confirm_likelihood = 0.65;
 };
 
 struct TrackerOptions {

@@ -56,7 +56,7 @@ TEST(TrackerCliTest, CountingExamplesUniqueTracksMatchLabels) {
     if (c != std::string::npos) truth[line.substr(0, c)] = std::stoi(line.substr(c + 1));
   }
   ASSERT_EQ(truth.size(), 8u);
-  int exact = 0, within1 = 0;
+  int exact = 0;
   for (const auto& [bag, n] : truth) {
     const std::string input = laflector::testing::dataFile("ros2/" + bag);
     ASSERT_FALSE(input.empty()) << bag;
@@ -66,14 +66,12 @@ TEST(TrackerCliTest, CountingExamplesUniqueTracksMatchLabels) {
     const int got = static_cast<int>(jsonNumber(r.summary, "unique_tracks"));
     std::cout << bag << ": " << got << " tracks, " << n << " people\n";
     exact += got == n;
-    within1 += std::abs(got - n) <= 1;
-    EXPECT_LE(std::abs(got - n), 2) << bag;
+    EXPECT_LE(std::abs(got - n), 1) << bag;
     EXPECT_LT(jsonNumber(r.summary, "max_on_static_s"), 1.0) << bag << ": a track sat on static structure";
   }
-  // Issue 5 asks for +-1 on all 8 and exact on >= 6: exact holds; example 8
-  // counts 6 for 4 people (README "Tracking").
+  // Issue 5: +-1 on all 8 (above) and exact on >= 6. Today exact on 7;
+  // example 8 counts 5 for 4 people (README "Tracking").
   EXPECT_GE(exact, 6);
-  EXPECT_GE(within1, 7);
 }
 
 TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {

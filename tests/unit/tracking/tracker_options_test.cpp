@@ -16,11 +16,15 @@ TEST(TrackerOptionsTest, YamlRoundTrip) {
   o.motion.accel_psd_m2ps3 = 0.7;
   o.lifecycle.confirm_hits = 6;
   o.lifecycle.max_unseen_occluded_s = 5.5;
+  o.lifecycle.beside_distance_m = 0.45;
+  o.lifecycle.beside_confirm_likelihood = 0.7;
   const TrackerOptions back = parseTrackerOptions(YAML::Load(trackerOptionsToYaml(o)), "t.yaml");
   EXPECT_EQ(back.motion.model, MotionModel::kParticle);
   EXPECT_DOUBLE_EQ(back.motion.accel_psd_m2ps3, 0.7);
   EXPECT_EQ(back.lifecycle.confirm_hits, 6);
   EXPECT_DOUBLE_EQ(back.lifecycle.max_unseen_occluded_s, 5.5);
+  EXPECT_DOUBLE_EQ(back.lifecycle.beside_distance_m, 0.45);
+  EXPECT_DOUBLE_EQ(back.lifecycle.beside_confirm_likelihood, 0.7);
   EXPECT_EQ(trackerOptionsToYaml(back), trackerOptionsToYaml(o));
 }
 

@@ -220,6 +220,37 @@ TEST(TrackerTest, DuplicateTracksOnOnePersonAreMerged) {
   EXPECT_GE(tr.stats().duplicates_removed, 1);
 }
 
+/// A person walking along x at 1 m/s with a full (two-leg) detection, and a
+/// second detection `beside_m` to their side with likelihood `beside_lik`,
+/// both from the start (after `start_k` scans). Returns ids ever confirmed.
+int64_t confirmedBeside(const TrackerOptions& opt, double beside_m, double beside_lik, int start_k = 5) {
+  Tracker tr(opt);
+  for (int k = 0; k < 40; ++k) {
+    MeasurementBatch b = batch(k * 100 * kMs, {{0.1 * k, 0.0}});
+    if (k >= start_k) {
+      MeasurementBatch side = batch(k * 100 * kMs, {{0.1 * k, beside_m}});
+      side.measurements[0].likelihood = beside_lik;
+      b.measurements.push_back(side.measurements[0]);
+    }
+    tr.update(b);
+  }
+  return tr.stats().confirmed_ever;
+}
+
+TEST(TrackerTest, LoneLegBesideATrackedPersonIsTheirs) {
+  TrackerOptions opt;
+  // A lone-leg-strength blob 0.42 m beside a tracked person for 3.5 s (a
+  // trolley, a bag, a fragment of their outline): one person.
+  EXPECT_EQ(confirmedBeside(opt, 0.42, 0.6), 1);
+  // The same blob seen whole (two legs, a body-wide cluster): a second person.
+  EXPECT_EQ(confirmedBeside(opt, 0.42, 1.0), 2);
+  // A lone leg farther than beside_distance_m is someone else.
+  EXPECT_EQ(confirmedBeside(opt, 0.7, 0.6), 2);
+  // Off: the lone leg becomes a second track, as it did before the option.
+  opt.lifecycle.beside_distance_m = 0.0;
+  EXPECT_EQ(confirmedBeside(opt, 0.42, 0.6), 2);
+}
+
 TEST(TrackerTest, FarDetectionOutsideTheGateStartsANewTrack) {
   TrackerOptions opt;
   Tracker tr(opt);
