@@ -2,4 +2,4 @@
 # heatmap, proximity; CSV/JSON Lines exports.
 laflector_add_library(analytics
   SOURCES tracks.cpp analytics.cpp export.cpp live_counter.cpp
-  DEPS laflector::common laflector::site Eigen3::Eigen nlohmann_json::nlohmann_json)
+  DEPS laflector::common laflector::geometry laflector::site Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "analytics/tracks.h"
+#include "geometry/polygon.h"
 #include "site/site.h"
 
 namespace laflector::analytics {
@@ -132,8 +133,9 @@ struct AnalyticsResult {
 /// truth); only the filtering of AnalyticsOptions is applied.
 AnalyticsResult analyze(const site::Site& site, const TrackSet& tracks, const AnalyticsOptions& options = {});
 
-/// Point in polygon (even-odd rule); points on an edge may go either way.
-bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+/// Point in polygon (even-odd rule): geometry::insidePolygon, also under its
+/// analytics name for the zone code and its callers.
+using geometry::insidePolygon;
 
 /// Counts crossings of one counting line by many tracks, one position at a
 /// time (offline over samples, live over TRACKS messages), with hysteresis.

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
+#include "geometry/polygon.h"
 #include "geometry/pose2.h"
 #include "sim/rng.h"
 
@@ -263,23 +264,10 @@ double World::clearance(const Eigen::Vector2d& p) const {
       continue;
     }
     const auto poly = o.outline();
-    if (pointInPolygon(p, poly)) return 0.0;
+    if (geometry::insidePolygon(poly, p)) return 0.0;
     for (const auto& s : closedSegments(poly)) d = std::min(d, pointSegmentDistance(p, s));
   }
   return std::max(d, 0.0);
-}
-
-bool pointInPolygon(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const auto& a = poly[i];
-    const auto& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
 }
 
 World parseWorld(const std::string& text, const std::string& where) {

@@ -115,6 +115,4 @@ World makeProceduralWorld(uint64_t seed, double width_m = 8.0, double depth_m = 
 /// the compiled-in source path).
 std::string builtinWorldPath(const std::string& name);
 
-bool pointInPolygon(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly);
-
 }  // namespace laflector::sim
