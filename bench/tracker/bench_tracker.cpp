@@ -38,6 +38,7 @@ using namespace laflector;
 using Eigen::Vector2d;
 
 constexpr double kWidthM = 40.0, kDepthM = 30.0;
+double g_range_max_m = 50.0;  // --range: every wall of the hall in range by default
 
 // Sensor i of the hall: the four corners first (270 deg, facing the centre),
 // then three along each wall (180 deg, facing in), so the first 1, 4 or 16
@@ -60,7 +61,7 @@ sim::SensorSpec hallSensor(int i, int of) {
   s.resolution_deg = 0.5;
   s.rate_hz = 15.0;
   s.phase_s = (1.0 / 15.0) * i / of;  // spread over one period, as unsynchronised sensors are
-  s.range_max_m = 50.0;  // every wall in range (no flicker at the range limit)
+  s.range_max_m = g_range_max_m;
   s.mount_height_m = 0.25;
   return s;
 }
@@ -290,6 +291,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "measured scene time per configuration [s]");
   app.add_option("--lead-in", lead_in_s, "empty hall first (background learning, not measured) [s]");
   app.add_option("--seed", seed, "scene seed");
+  app.add_option("--range", g_range_max_m, "sensors' range_max [m] (below ~45 m far walls and corners lie at the range limit)");
   app.add_option("--cpu", cpu, "pin to this CPU (-1: no pinning)");
   app.add_flag("--digest", g_digest, "print a digest of every configuration's TRACKS output (to check that an "
                "optimisation changes no result; slows the timed updates)");

@@ -1,6 +1,8 @@
 #include "detection/detection_pipeline.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
@@ -22,6 +24,8 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.use_background = m.get<bool>("use_background", o.use_background);
   o.learn_online = m.get<bool>("learn_online", o.learn_online);
   o.map_require_free = m.get<bool>("map_require_free", o.map_require_free);
+  o.range_limit_margin_m = m.get<double>("range_limit_margin_m", o.range_limit_margin_m);
+  o.range_limit_margin_rel = m.get<double>("range_limit_margin_rel", o.range_limit_margin_rel);
   o.learned.model = m.get<std::string>("model", o.learned.model);
   o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
   o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
@@ -78,6 +82,8 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
 }
 
 void DetectorOptions::validate(const std::string& where) const {
+  if (!(range_limit_margin_m >= 0.0) || !(range_limit_margin_rel >= 0.0 && range_limit_margin_rel < 0.5))
+    throw ConfigError(where + ": range_limit_margin_m must be >= 0 and range_limit_margin_rel in [0, 0.5)");
   background.validate(where + ": background");
   cluster.validate(where + ": cluster");
   heuristic.validate(where + ": heuristic");
@@ -132,8 +138,16 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
       states_[i] = scan.isReturn(i) ? mapping::BeamState::kForeground : mapping::BeamState::kNoReturn;
     }
   }
+  const double range_limit =
+      background_ && scan.range_max_m > 0
+          ? scan.range_max_m - std::max(options_.range_limit_margin_m, options_.range_limit_margin_rel * scan.range_max_m)
+          : std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     if (states_[i] != mapping::BeamState::kForeground) continue;
+    if (scan.ranges_m[i] > range_limit) {
+      states_[i] = mapping::BeamState::kBackground;  // at the range limit: flicker, not a person
+      continue;
+    }
     if (map_) {
       const Eigen::Vector2d p_site = T_site_sensor_ * scan.point(i);
       if (map_->isStatic(p_site) || (options_.map_require_free && map_->stateAt(p_site) != mapping::CellState::kFree)) {

@@ -39,6 +39,14 @@ struct DetectorOptions {
   /// With a static map: a moving point must also lie in the map's known
   /// free space (points on static structure are always rejected).
   bool map_require_free = true;
+  /// With a background: returns within max(range_limit_margin_m,
+  /// range_limit_margin_rel * range_max) of the sensor's range_max are never
+  /// moving points. A surface at the range limit returns in some scans only,
+  /// and where adjacent beams meet it at very different ranges (a wall seen
+  /// at grazing incidence) the background model cannot learn it; the few
+  /// centimetres lost at the edge of the range are seen by any other sensor.
+  double range_limit_margin_m = 0.05;
+  double range_limit_margin_rel = 0.01;
   mapping::BackgroundOptions background;
   ClusterOptions cluster;
   HeuristicOptions heuristic;
@@ -47,7 +55,8 @@ struct DetectorOptions {
   /// The "cnn" detector: threshold, leg pairing, image window.
   CnnOptions cnn;
 
-  /// Keys: detector, use_background, learn_online, map_require_free, model,
+  /// Keys: detector, use_background, learn_online, map_require_free,
+  /// range_limit_margin_m, range_limit_margin_rel, model,
   /// min_score, leg_centre_offset_m, background: {...}, cluster: {...}, heuristic: {...},
   /// cnn: {..., image: {...}}; every key optional, unknown keys are a
   /// ConfigError naming the key and file. A relative `model` path is taken

@@ -149,6 +149,39 @@ TEST(Pipeline, WithoutBackgroundEveryReturnIsClassified) {
   }
 }
 
+// Returns in the last max(5 cm, 1 %) of the range flicker (a surface at the
+// range limit returns in some scans only) and are never moving points; a
+// person well inside the range is still seen.
+TEST(Pipeline, ReturnsAtTheRangeLimitAreNeverMovingPoints) {
+  auto run = [](const DetectorOptions& o, const Eigen::Vector2d& legs) {
+    Scene s;
+    s.lidar = SyntheticLidar::make(720, 3.14159265, 6.0);  // the far wall (x = 8 m) is out of range
+    DetectionPipeline p("synthetic", site::MountHeight::kLeg, o);
+    s.learn(p, 10);
+    SyntheticScene scene = s.room;
+    scene.addLegs(legs, 1.57);  // side by side across the beam
+    int hits = 0;
+    for (int k = 0; k < 20; ++k) hits += matched(p.process(s.next(scene)), {legs}, 0.25);
+    return hits;
+  };
+  DetectorOptions defaults, off;
+  off.range_limit_margin_m = 0.0;
+  off.range_limit_margin_rel = 0.0;
+  // Legs whose returns lie at 5.95-5.98 m, inside the last 6 cm of the range.
+  EXPECT_EQ(run(off, {6.12, 0.0}), 20) << "without the margin they are detected";
+  EXPECT_EQ(run(defaults, {6.12, 0.0}), 0) << "with it they are not";
+  EXPECT_EQ(run(defaults, {5.5, 0.0}), 20) << "0.5 m short of the limit";
+}
+
+TEST(DetectorOptions, RangeLimitMarginOutOfRangeIsAConfigError) {
+  DetectorOptions o;
+  o.range_limit_margin_rel = 0.7;
+  EXPECT_THROW(o.validate("test"), ConfigError);
+  o.range_limit_margin_rel = 0.01;
+  o.range_limit_margin_m = -1;
+  EXPECT_THROW(o.validate("test"), ConfigError);
+}
+
 TEST(Pipeline, EmptyRoomGivesNoDetections) {
   Scene s;
   DetectionPipeline p("synthetic", site::MountHeight::kLeg);
