@@ -146,7 +146,7 @@ void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double
       m.presence += static_cast<float>(beta * (1.0 - m.presence));
       m.seen_s += static_cast<float>(dt_s);
       m.miss_s = 0.0f;
-      if (!m.noReturn() && !had_return_[i]) ++m.flips;
+      if (!m.noReturn() && !m.background && !had_return_[i]) ++m.flips;  // only candidates count
       if (!m.noReturn()) {
         const double a = options_.mean_alpha;
         const double d = static_cast<double>(r) - m.range_m;
