@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -108,6 +109,19 @@ struct Tracker::Impl {
     return c;
   }
 
+  /// Distance from z to the nearest established track seen within
+  /// coast_after_s (other than track `except`); +inf when there is none.
+  double nearestFreshEstablished(const Eigen::Vector2d& z, int64_t t_ns, int except = -1) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+      const Track& u = tracks[k];
+      if (static_cast<int>(k) == except || !u.established()) continue;
+      if (seconds(t_ns - u.last_seen_ns) > opt.lifecycle.coast_after_s) continue;
+      best = std::min(best, (u.filter->mean().head<2>() - z).norm());
+    }
+    return best;
+  }
+
   /// A track lost for a while (coasting) is not re-acquired on a detection
   /// right beside another track seen just now (closer to it than
   /// birth_exclusion_m and than to the lost track): that detection is the
@@ -118,14 +132,8 @@ struct Tracker::Impl {
     const Track& t = tracks[track_index];
     if (seconds(t_ns - t.last_seen_ns) <= L.coast_after_s) return false;
     const double d_own = (t.filter->mean().head<2>() - z).norm();
-    for (std::size_t k = 0; k < tracks.size(); ++k) {
-      const Track& u = tracks[k];
-      if (static_cast<int>(k) == track_index || !u.established()) continue;
-      if (seconds(t_ns - u.last_seen_ns) > L.coast_after_s) continue;
-      const double d = (u.filter->mean().head<2>() - z).norm();
-      if (d < L.birth_exclusion_m && d < d_own) return true;
-    }
-    return false;
+    const double d = nearestFreshEstablished(z, t_ns, track_index);
+    return d < L.birth_exclusion_m && d < d_own;
   }
 
   /// A weak detection (below beside_confirm_likelihood: a lone leg) within
@@ -136,11 +144,7 @@ struct Tracker::Impl {
   bool claimedByEstablished(const Measurement& m, int64_t t_ns) const {
     const auto& L = opt.lifecycle;
     if (L.beside_distance_m <= 0.0 || m.likelihood >= L.beside_confirm_likelihood) return false;
-    for (const Track& u : tracks)
-      if (u.established() && seconds(t_ns - u.last_seen_ns) <= L.coast_after_s &&
-          (u.filter->mean().head<2>() - m.z_m).norm() < L.beside_distance_m)
-        return true;
-    return false;
+    return nearestFreshEstablished(m.z_m, t_ns) < L.beside_distance_m;
   }
 
   void applyHit(Track& t, const Measurement& m, const Eigen::Matrix2d& R, int64_t stamp) {
