@@ -484,10 +484,7 @@ TEST(LiveViewTest, WindowUnderXvfbFreezesOnPauseWhileMessagesArrive) {
   // track of the shown TRACKS message in its colour where it is.
   const cv::Mat screen = readXwd(s.dir + "/screen.xwd");
   ASSERT_FALSE(screen.empty()) << "no X screenshot";
-  cv::Mat grey, mask;
-  cv::cvtColor(screen, grey, cv::COLOR_BGR2GRAY);
-  cv::threshold(grey, mask, 8, 255, cv::THRESH_BINARY);
-  const cv::Rect win = cv::boundingRect(mask);
+  const cv::Rect win = windowOnScreen(screen);
   ASSERT_EQ(win.width, 1280) << "window size";
   ASSERT_EQ(win.height, 720) << "window size";
   cv::absdiff(screen(win), frozen, diff);
@@ -677,10 +674,7 @@ TEST(LogViewTest, WindowSeeksWithTheArrowKey) {
   ASSERT_EQ(r.exit_code, 0) << r.output << testing::readFile(s.dir + "/view.out");
   const cv::Mat screen = readXwd(s.dir + "/screen.xwd");
   ASSERT_FALSE(screen.empty()) << "no X screenshot";
-  cv::Mat grey, mask;
-  cv::cvtColor(screen, grey, cv::COLOR_BGR2GRAY);
-  cv::threshold(grey, mask, 8, 255, cv::THRESH_BINARY);
-  const cv::Rect win = cv::boundingRect(mask);
+  const cv::Rect win = windowOnScreen(screen);
   ASSERT_EQ(win.size(), cv::Size(1280, 720));
   ViewOptions o;
   o.progress = false;

@@ -126,12 +126,8 @@ TEST(ViewTest, WindowUnderXvfbShowsTheFrame) {
   ASSERT_FALSE(shown.empty()) << r.output;
   const cv::Mat screen = readXwd(dir + "/screen.xwd");
   ASSERT_FALSE(screen.empty()) << "no X screenshot";
-  // The window is the non-black part of the screen (no window manager:
-  // no decorations); it shows the frame pixel for pixel.
-  cv::Mat grey_screen, mask;
-  cv::cvtColor(screen, grey_screen, cv::COLOR_BGR2GRAY);
-  cv::threshold(grey_screen, mask, 8, 255, cv::THRESH_BINARY);
-  const cv::Rect win = cv::boundingRect(mask);
+  // The window shows the frame pixel for pixel.
+  const cv::Rect win = windowOnScreen(screen);
   ASSERT_EQ(win.width, shown.cols) << "window size";
   ASSERT_EQ(win.height, shown.rows) << "window size";
   cv::Mat diff;

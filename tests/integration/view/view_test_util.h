@@ -5,6 +5,7 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "testing/test_util.h"
 
@@ -46,6 +47,15 @@ inline cv::Mat readXwd(const std::string& path) {
           byte_order == 0 ? cv::Vec3b(p[0], p[1], p[2]) : cv::Vec3b(p[3], p[2], p[1]);
     }
   return img;
+}
+
+/// The window on an X screen dump: its non-black part (Xvfb with no window
+/// manager draws no decorations).
+inline cv::Rect windowOnScreen(const cv::Mat& screen) {
+  cv::Mat grey, mask;
+  cv::cvtColor(screen, grey, cv::COLOR_BGR2GRAY);
+  cv::threshold(grey, mask, 8, 255, cv::THRESH_BINARY);
+  return cv::boundingRect(mask);
 }
 
 }  // namespace laflector::view
