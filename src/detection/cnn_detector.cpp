@@ -159,13 +159,10 @@ cv::Mat cnnInputImage(const std::vector<Cluster>& clusters, const DetectorContex
 }
 
 std::vector<Detection> CnnDetector::detect(const std::vector<Cluster>& clusters, const DetectorContext& ctx) {
-  last_image_ = cnnInputImage(clusters, ctx, options_, last_geometry_);
-  if (cv::countNonZero(last_image_) == 0) {
-    last_probability_ = cv::Mat::zeros(last_image_.size(), CV_32F);
-    return {};
-  }
-  last_probability_ = probability(last_image_);
-  return people(blobs(last_probability_, last_image_, last_geometry_));
+  ImageGeometry geometry;
+  const cv::Mat image = cnnInputImage(clusters, ctx, options_, geometry);
+  if (cv::countNonZero(image) == 0) return {};
+  return people(blobs(probability(image), image, geometry));
 }
 
 }  // namespace laflector::detection

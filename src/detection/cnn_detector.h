@@ -53,13 +53,7 @@ class CnnDetector : public PersonDetector {
   /// the rest alone (likelihood times single_leg_factor); below min_score dropped.
   std::vector<Detection> people(const std::vector<LegBlob>& blobs) const;
 
-  /// Image, probability map and geometry of the last detect() call.
-  const cv::Mat& lastImage() const { return last_image_; }
-  const cv::Mat& lastProbability() const { return last_probability_; }
-  const ImageGeometry& lastGeometry() const { return last_geometry_; }
-
   const CnnOptions& options() const { return options_; }
-  const LearnedDetectorOptions& learnedOptions() const { return learned_; }
   const std::string& modelPath() const { return model_path_; }
 
  private:
@@ -68,8 +62,6 @@ class CnnDetector : public PersonDetector {
   LearnedDetectorOptions learned_;
   std::string model_path_;
   std::unique_ptr<Net> net_;
-  cv::Mat last_image_, last_probability_;
-  ImageGeometry last_geometry_;
 };
 
 }  // namespace laflector::detection
