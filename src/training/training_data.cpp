@@ -60,12 +60,17 @@ double nearest(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& q) 
 }
 
 /// Offline background of one sensor over the whole recording, then the
-/// fraction of each cluster's beams that are background.
+/// fraction of each cluster's beams that are background (each scan is
+/// classified once, for all its clusters; the model no longer learns).
 struct StaticCheck {
   mapping::BackgroundModel model;
   std::vector<mapping::BeamState> states;
+  const sensors::Scan* classified = nullptr;  // the scan `states` describes
   double fraction(const sensors::Scan& s, const detection::Cluster& c) {
-    model.classify(s, states);
+    if (classified != &s) {
+      model.classify(s, states);
+      classified = &s;
+    }
     std::size_t bg = 0;
     for (int b : c.beams) bg += states[static_cast<std::size_t>(b)] == mapping::BeamState::kBackground;
     return c.beams.empty() ? 0.0 : static_cast<double>(bg) / static_cast<double>(c.beams.size());
