@@ -23,23 +23,11 @@ std::vector<std::pair<int, int>> solveAssignment(const CostMatrix& m) {
   c += 1.0;
   const int r = std::min(m.rows, m.cols);
   const double forbidden = 2.0 * r * c + 1.0;
-  const bool transpose = m.rows > m.cols;
-  const int n = transpose ? m.cols : m.rows;
-  const int k = transpose ? m.rows : m.cols;
-  std::vector<double> a(static_cast<std::size_t>(n) * k);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < k; ++j) {
-      const double x = transpose ? m.at(j, i) : m.at(i, j);
-      a[static_cast<std::size_t>(i) * k + j] = std::isfinite(x) ? x : forbidden;
-    }
-  const std::vector<int> col = assignment::solveFinite(a, n, k);  // n <= k: every row gets a column
-  for (int i = 0; i < n; ++i) {
-    const int j = col[i];
-    if (j < 0) continue;
-    const int row = transpose ? j : i;
-    const int cc = transpose ? i : j;
-    if (std::isfinite(m.at(row, cc))) out.emplace_back(row, cc);
-  }
+  std::vector<double> a(m.cost.size());
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = std::isfinite(m.cost[k]) ? m.cost[k] : forbidden;
+  const std::vector<int> col = assignment::solveFinite(a, m.rows, m.cols);
+  for (int i = 0; i < m.rows; ++i)
+    if (col[i] >= 0 && std::isfinite(m.at(i, col[i]))) out.emplace_back(i, col[i]);
   std::sort(out.begin(), out.end());
   return out;
 }
