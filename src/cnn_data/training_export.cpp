@@ -10,7 +10,8 @@
 #include "cnn_data/labelled_data.h"
 #include "common/error.h"
 #include "detection/cnn_detector.h"
-#include "detection/detection_pipeline.h"
+#include "detection/clustering.h"
+#include "detection/occupancy_image.h"
 #include "geometry/pose2.h"
 #include "sim/scenario.h"
 #include "sim/simulate.h"
@@ -64,23 +65,12 @@ class Writer {
   std::ofstream inputs_, targets_, index_;
 };
 
-/// The clusters the detector sees without a background model.
-detection::DetectorOptions noBackground() {
-  detection::DetectorOptions o;
-  o.use_background = false;
-  return o;
-}
-
 void exportRecording(const LabelledRecording& rec, const ExportOptions& o, Writer& w, ExportSummary& sum) {
   const auto scans = readScans(rec.recording);
-  std::map<std::string, detection::DetectionPipeline> pipes;
   for (const auto& s : scans) {
     const auto* labels = rec.labelsOf(s);
     if (!labels) continue;
-    auto it = pipes.find(s.sensor);
-    if (it == pipes.end()) it = pipes.emplace(s.sensor, detection::DetectionPipeline(s.sensor, site::MountHeight::kLeg, noBackground())).first;
-    it->second.process(s);
-    const auto& clusters = it->second.clusters();
+    const auto clusters = detection::clusterAllReturns(s);
     std::vector<Eigen::Vector2d> legs;
     if (rec.person_labels) {
       for (const auto& person : *labels) {
@@ -113,15 +103,11 @@ void exportSim(const ExportOptions& o, Writer& w) {
       const sim::SimOutput out = sim::simulate(sc);
       std::map<std::string, std::size_t> sensor_index;
       for (std::size_t k = 0; k < sc.sensors.size(); ++k) sensor_index[sc.sensors[k].name] = k;
-      std::map<std::string, detection::DetectionPipeline> pipes;
       std::map<std::string, int> seen;
       for (const auto& s : out.scans) {
         const auto si = sensor_index.find(s.sensor);
         if (si == sensor_index.end() || sc.sensors[si->second].isTorso()) continue;
         if (seen[s.sensor]++ % o.sim_stride != 0) continue;
-        auto it = pipes.find(s.sensor);
-        if (it == pipes.end()) it = pipes.emplace(s.sensor, detection::DetectionPipeline(s.sensor, site::MountHeight::kLeg, noBackground())).first;
-        it->second.process(s);
         const geometry::Pose2 T_sensor_site = sc.sensors[si->second].pose.inverse();
         const double t_s = static_cast<double>(s.record_stamp_ns - sc.epoch_ns) * 1e-9;
         const auto points = sensors::returnPoints(s);
@@ -139,7 +125,7 @@ void exportSim(const ExportOptions& o, Writer& w) {
         detection::DetectorContext ctx;
         ctx.scan = &s;
         detection::ImageGeometry g;
-        const cv::Mat input = detection::cnnInputImage(it->second.clusters(), ctx, o.cnn, g);
+        const cv::Mat input = detection::cnnInputImage(detection::clusterAllReturns(s), ctx, o.cnn, g);
         const cv::Mat target = detection::renderDiscs(legs, o.leg_radius_m, g);
         w.add(input, target, "sim_" + name, s.sensor, s.stamp_ns, true, legs.size(), g);
       }

@@ -82,4 +82,10 @@ std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<ui
   return out;
 }
 
+std::vector<Cluster> clusterAllReturns(const sensors::Scan& scan, const ClusterOptions& options) {
+  std::vector<uint8_t> all(scan.size(), 0);
+  for (std::size_t i = 0; i < scan.size(); ++i) all[i] = scan.isReturn(i);
+  return clusterScan(scan, all, options);
+}
+
 }  // namespace laflector::detection

@@ -54,6 +54,10 @@ double splitDistance(const ClusterOptions& o, double range_m, double angle_incre
 std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<uint8_t>& moving,
                                  const ClusterOptions& options);
 
+/// Clusters of every valid return of one scan (no background): what a
+/// DetectionPipeline with use_background false hands its detector.
+std::vector<Cluster> clusterAllReturns(const sensors::Scan& scan, const ClusterOptions& options = {});
+
 /// Fills centroid, covariance, width, extent, depth and range from points.
 void computeClusterStats(Cluster& c, double sigma_floor_m);
 

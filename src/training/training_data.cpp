@@ -79,12 +79,6 @@ struct StaticCheck {
 
 }  // namespace
 
-std::vector<detection::Cluster> clusterAllReturns(const sensors::Scan& scan, const detection::ClusterOptions& o) {
-  std::vector<uint8_t> all(scan.size(), 0);
-  for (std::size_t i = 0; i < scan.size(); ++i) all[i] = scan.isReturn(i);
-  return detection::clusterScan(scan, all, o);
-}
-
 std::vector<Sample> legLabelSamples(const std::string& recording, const std::string& labels_csv,
                                     eval::SplitSelection part, const DataOptions& o) {
   const Labels labels = readLabels(labels_csv, part);
@@ -99,7 +93,7 @@ std::vector<Sample> legLabelSamples(const std::string& recording, const std::str
   for (const auto& s : scans) {
     const auto it = labels.by_stamp.find(s.header_stamp_ns);
     if (it == labels.by_stamp.end()) continue;
-    for (const auto& c : clusterAllReturns(s, o.cluster)) {
+    for (const auto& c : detection::clusterAllReturns(s, o.cluster)) {
       const double d = nearest(c.centroid, it->second);
       int label = -1;
       if (d <= o.leg_positive_m) {
@@ -121,7 +115,7 @@ std::vector<Sample> followedPersonSamples(const std::string& recording, const st
   for (const auto& s : readScans(recording)) {
     const auto it = labels.by_stamp.find(s.header_stamp_ns);
     if (it == labels.by_stamp.end()) continue;
-    for (const auto& c : clusterAllReturns(s, o.cluster)) {
+    for (const auto& c : detection::clusterAllReturns(s, o.cluster)) {
       const double d = nearest(c.centroid, it->second);
       int label = -1;
       if (d <= o.person_positive_m && c.width_m < 0.8) label = 1;
@@ -141,7 +135,7 @@ std::vector<Sample> staticNegativeSamples(const std::string& recording, const Da
   const std::string source = fileName(recording);
   for (const auto& s : scans) {
     if (count[s.sensor]++ % std::max(1, o.static_every_n_scans) != 0) continue;
-    for (const auto& c : clusterAllReturns(s, o.cluster))
+    for (const auto& c : detection::clusterAllReturns(s, o.cluster))
       if (bg[s.sensor].fraction(s, c) >= o.static_fraction)
         out.push_back({detection::computeClusterFeatures(c, s), 0, source});
   }
@@ -172,7 +166,7 @@ std::vector<Sample> simulatedSamples(const std::string& scenario_name, int run, 
       if (b.sitting) continue;
       for (const auto& leg : b.legs) legs.push_back(T_sensor_site * leg.center);
     }
-    for (const auto& c : clusterAllReturns(s, o.cluster)) {
+    for (const auto& c : detection::clusterAllReturns(s, o.cluster)) {
       int label = -1;
       if (!legs.empty() && nearest(c.centroid, legs) <= o.leg_positive_m) label = 1;
       else if (centres.empty() || nearest(c.centroid, centres) > o.sim_negative_m) label = 0;

@@ -47,9 +47,6 @@ struct DataOptions {
   detection::ClusterOptions cluster;
 };
 
-/// Clusters of every valid return of one scan (no background).
-std::vector<detection::Cluster> clusterAllReturns(const sensors::Scan& scan, const detection::ClusterOptions& o);
-
 /// Leg labels of one sensor of a recording (`scan_stamp_ns, sensor, x, y`).
 std::vector<Sample> legLabelSamples(const std::string& recording, const std::string& labels_csv,
                                     eval::SplitSelection part, const DataOptions& o);
