@@ -44,15 +44,13 @@ ClusterFeatures computeClusterFeatures(const Cluster& c, const sensors::Scan& sc
   const std::size_t n = c.points.size();
   if (n == 0) return f;
   const auto& P = c.points;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : P) mean += p;
-  mean /= static_cast<double>(n);
+  const Eigen::Vector2d& mean = c.centroid;  // cluster stats (computeClusterStats) come first, as extent and depth
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (const auto& p : P) cov += (p - mean) * (p - mean).transpose();
   cov /= static_cast<double>(n);
 
   f[kFeatNumPoints] = static_cast<float>(n);
-  f[kFeatWidth] = static_cast<float>((P.back() - P.front()).norm());
+  f[kFeatWidth] = static_cast<float>(c.width_m);
   f[kFeatLength] = static_cast<float>(c.extent_m);
   f[kFeatDepth] = static_cast<float>(c.depth_m);
   f[kFeatStdDev] = static_cast<float>(std::sqrt(cov.trace()));
@@ -164,9 +162,9 @@ ClusterFeatures computeClusterFeatures(const Cluster& c, const sensors::Scan& sc
   } else {
     f[kFeatIavMean] = static_cast<float>(M_PI);
   }
-  f[kFeatRange] = static_cast<float>(mean.norm());
-  const double gap = std::max(1e-6, mean.norm() * std::abs(static_cast<double>(scan.angle_increment_rad)));
-  f[kFeatCountRatio] = static_cast<float>(static_cast<double>(n) / ((P.back() - P.front()).norm() / gap + 1.0));
+  f[kFeatRange] = static_cast<float>(c.range_m);
+  const double gap = std::max(1e-6, c.range_m * std::abs(static_cast<double>(scan.angle_increment_rad)));
+  f[kFeatCountRatio] = static_cast<float>(static_cast<double>(n) / (c.width_m / gap + 1.0));
   return f;
 }
 
