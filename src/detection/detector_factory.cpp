@@ -33,15 +33,6 @@ std::string defaultModelPath(const std::string& name) {
   return "";
 }
 
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic) {
-  return makePersonDetector(name, heuristic, LearnedDetectorOptions{});
-}
-
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
-                                                   const LearnedDetectorOptions& learned) {
-  return makePersonDetector(name, heuristic, learned, CnnOptions{});
-}
-
 std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
                                                    const LearnedDetectorOptions& learned, const CnnOptions& cnn) {
   checkPersonDetectorName(name);

@@ -113,11 +113,9 @@ class HeuristicDetector : public PersonDetector {
 /// CnnDetector (models from `learned`; a missing or unreadable model is a
 /// ConfigError naming it); an unknown name is a ConfigError that lists the
 /// known ones. Defined in detector_factory.cpp.
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic = {});
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
-                                                   const LearnedDetectorOptions& learned);
-std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic,
-                                                   const LearnedDetectorOptions& learned, const CnnOptions& cnn);
+std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, const HeuristicOptions& heuristic = {},
+                                                   const LearnedDetectorOptions& learned = {},
+                                                   const CnnOptions& cnn = {});
 std::vector<std::string> personDetectorNames();
 /// Throws the ConfigError of makePersonDetector for an unknown name (loads nothing).
 void checkPersonDetectorName(const std::string& name);
