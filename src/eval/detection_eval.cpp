@@ -51,15 +51,12 @@ DetectionEvalResult evaluateDetections(const std::vector<DetectionSample>& detec
   DetectionEvalResult r;
   // Label frames by stamp.
   std::map<int64_t, std::vector<Point>> frames;
-  std::map<int64_t, bool> outside;
-  for (const LabelSample& l : labels) {
-    if (!o.label_tag.empty() && l.tag != o.label_tag) continue;
-    // Frames outside the window still take their scans (so a scan is never
-    // moved to a neighbouring frame), but are not scored.
-    if (l.stamp_ns < o.from_stamp_ns || l.stamp_ns >= o.to_stamp_ns) outside[l.stamp_ns] = true;
-    frames[l.stamp_ns].push_back(l.p);
-  }
-  r.frames_outside_window = static_cast<int64_t>(outside.size());
+  for (const LabelSample& l : labels)
+    if (o.label_tag.empty() || l.tag == o.label_tag) frames[l.stamp_ns].push_back(l.p);
+  // Frames outside the window still take their scans (so a scan is never
+  // moved to a neighbouring frame), but are not scored.
+  auto outside = [&](int64_t stamp) { return stamp < o.from_stamp_ns || stamp >= o.to_stamp_ns; };
+  for (const auto& f : frames) r.frames_outside_window += outside(f.first);
   std::vector<int64_t> stamps;
   for (const auto& [s, v] : frames) stamps.push_back(s);
 
@@ -101,7 +98,7 @@ DetectionEvalResult evaluateDetections(const std::vector<DetectionSample>& detec
   Sequence petra_seq;  // label frames with their detections, for computePetra
   petra_seq.person_ids = {"label"};
   for (const auto& [stamp, raw] : frames) {
-    if (outside.count(stamp)) continue;
+    if (outside(stamp)) continue;
     const std::vector<Point> truth = o.per_leg ? raw : mergeLegs(raw, o.merge_legs_within_m, r.merged_pairs);
     static const std::vector<Point> kNone;
     const auto sf = scan_of_frame.find(stamp);
