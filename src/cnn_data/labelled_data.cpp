@@ -10,6 +10,7 @@
 #include "eval/csv_io.h"
 #include "eval/detection_eval.h"
 #include "eval/held_apart_split.h"
+#include "eval/petra.h"
 #include "sensors/scan_source.h"
 
 namespace laflector::cnn_data {
@@ -35,7 +36,6 @@ void addLabels(LabelledRecording& rec, const std::string& path, const std::strin
     stamps.push_back(l.stamp_ns);
   }
   rec.test_start_ns[sensor] = eval::testStartNs(stamps, split->by, split->train_fraction);
-  rec.label_files.push_back(path);
 }
 }  // namespace
 
@@ -107,7 +107,7 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
     with_any += !out.detections.empty();
     if (rec.person_labels) {
       for (const auto& p : *l) {
-        double best = 5.6;
+        double best = eval::PetraOptions{}.penalty_m;  // no detection: the PeTra penalty
         Eigen::Vector2d nearest = p;
         for (const auto& d : out.detections) {
           const double e = (d.position_m - p).norm();
@@ -129,9 +129,7 @@ HeldOutFigures evaluateHeldOut(const LabelledRecording& rec, const std::vector<s
     eo.sensor = sensor;
     eo.label_tag = sensor;
     eo.per_leg = false;
-    std::vector<eval::DetectionSample> ds;
-    for (const auto& d : dets) if (d.sensor == sensor) ds.push_back(d);
-    const auto r = eval::evaluateDetections(ds, labels, eo);
+    const auto r = eval::evaluateDetections(dets, labels, eo);  // eo.sensor keeps this sensor's detections
     tp += r.true_positives, fp += r.false_positives, fn += r.misses, f.labels += r.labels;
   }
   f.precision = tp + fp ? static_cast<double>(tp) / (tp + fp) : NAN;

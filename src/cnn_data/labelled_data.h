@@ -19,7 +19,6 @@ namespace laflector::cnn_data {
 struct LabelledRecording {
   std::string name;        ///< "two_lasers_walkers", "person_following_outdoor"
   std::string recording;   ///< path of the bag
-  std::vector<std::string> label_files;
   /// true: each label is a person's centre; false: a leg.
   bool person_labels = false;
   /// sensor -> header stamp -> label positions (sensor frame) [m]; sensor ""
