@@ -39,16 +39,18 @@ bool readFloats(ByteReader& r, uint32_t count, bool swap, std::vector<float>& ou
 /// aligned counting from byte 4, a NUL-terminated frame_id, signed seconds,
 /// up to 7 bytes of padding at the end, either byte order.
 struct Wire {
-  const char* name;        ///< starts every error: "LaserScan", "CDR LaserScan"
-  const char* array_word;  ///< "array" (ROS 1), "sequence" (CDR)
   bool cdr = false;
-  bool swap = false;       ///< big-endian CDR
+  bool swap = false;  ///< big-endian CDR
+  /// Starts every error message.
+  const char* name() const { return cdr ? "CDR LaserScan" : "LaserScan"; }
+  /// What the format calls an array.
+  const char* arrayWord() const { return cdr ? "sequence" : "array"; }
 };
 
 /// Decodes the message that `r` holds from its header on (for CDR: after the
 /// 4-byte encapsulation header).
 bool decodeLaserScan(ByteReader& r, const Wire& w, Scan& out, LaserScanExtras& extras, std::string& error) {
-  const std::string name = w.name;
+  const std::string name = w.name();
   auto u32 = [&](uint32_t& v) {
     if (w.cdr && !r.align(4, 4)) return false;
     if (!r.read(v)) return false;
@@ -76,12 +78,12 @@ bool decodeLaserScan(ByteReader& r, const Wire& w, Scan& out, LaserScanExtras& e
   }
   uint32_t n = 0;
   if (!u32(n) || !readFloats(r, n, w.swap, out.ranges_m)) {
-    error = name + " ranges " + w.array_word + " (" + std::to_string(n) + " values) runs past the message";
+    error = name + " ranges " + w.arrayWord() + " (" + std::to_string(n) + " values) runs past the message";
     return false;
   }
   uint32_t ni = 0;
   if (!u32(ni) || !readFloats(r, ni, w.swap, out.intensities)) {
-    error = name + " intensities " + w.array_word + " (" + std::to_string(ni) + " values) runs past the message";
+    error = name + " intensities " + w.arrayWord() + " (" + std::to_string(ni) + " values) runs past the message";
     return false;
   }
   // CDR serializers may pad the end to 4 or 8 bytes; more than that is not a LaserScan.
@@ -125,7 +127,7 @@ void encodeLaserScanFields(ByteWriter& w, const Scan& s) {
 bool decodeRos1LaserScan(const uint8_t* data, std::size_t size, Scan& out, LaserScanExtras& extras,
                          std::string& error) {
   ByteReader r(data, size);
-  return decodeLaserScan(r, Wire{"LaserScan", "array"}, out, extras, error);
+  return decodeLaserScan(r, Wire{}, out, extras, error);
 }
 
 std::vector<uint8_t> encodeRos1LaserScan(const Scan& s, const std::string& frame_id, uint32_t header_seq) {
@@ -157,7 +159,7 @@ bool decodeCdrLaserScan(const uint8_t* data, std::size_t size, Scan& out, LaserS
     return false;
   }
   // 0 = CDR big-endian, 1 = little-endian.
-  return decodeLaserScan(r, Wire{"CDR LaserScan", "sequence", true, encap[1] == 0}, out, extras, error);
+  return decodeLaserScan(r, Wire{true, encap[1] == 0}, out, extras, error);
 }
 
 std::vector<uint8_t> encodeCdrLaserScan(const Scan& s, const std::string& frame_id) {
