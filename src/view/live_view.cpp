@@ -6,7 +6,6 @@
 // and moving points per sensor, trails of at most kMaxTrailSamples samples
 // spanning trail_s, and capped inboxes (oldest dropped and counted).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -17,16 +16,12 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/detections_t.hpp>
 #include <laflector_lcm/sensor_status_t.hpp>
 #include <laflector_lcm/tracks_t.hpp>
 #include <laflector_lcm/zone_counts_t.hpp>
-#include <opencv2/highgui.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "common/error.h"
 #include "common/progress.h"
@@ -155,6 +150,20 @@ std::string clockText(double t_s) {
   std::snprintf(b, sizeof b, "live  %02d:%02d:%04.1f UTC", tm.tm_hour, tm.tm_min,
                 tm.tm_sec + (t_s - std::floor(t_s)));
   return b;
+}
+
+/// --live-tracker: whose tracks are shown.
+enum class LiveTracker {
+  kAuto,    ///< TRACKS while they come, else the viewer's tracker
+  kAlways,  ///< the viewer's tracker
+  kNever,   ///< TRACKS only
+};
+
+LiveTracker liveTracker(const std::string& name) {
+  if (name == "auto") return LiveTracker::kAuto;
+  if (name == "always") return LiveTracker::kAlways;
+  if (name == "never") return LiveTracker::kNever;
+  throw ConfigError("--live-tracker must be auto, always or never (not '" + name + "')");
 }
 
 /// The newest of everything, and the trails: what a frame is drawn from.
@@ -306,12 +315,13 @@ class LiveState {
   }
 
   const std::vector<Sensor>& sensors() const { return sensors_; }
+  /// T_site_sensor of every site sensor.
+  const std::vector<geometry::Pose2>& poses() const { return poses_; }
   std::vector<Eigen::Vector2d> trackPositions() const {
     std::vector<Eigen::Vector2d> out;
     for (const auto& tr : current_) out.emplace_back(tr.x, tr.y);
     return out;
   }
-  const std::vector<LiveTrack>& current() const { return current_; }
   /// Every applied update is appended to this CSV (t,track_id,x,y,vx,vy).
   void setCsv(std::ostream* csv) { csv_ = csv; }
   /// Stamp of the update whose tracks are shown [s] (0 before any).
@@ -336,8 +346,7 @@ class LiveState {
 }  // namespace
 
 RenderResult runLiveView(const RenderJob& job) {
-  if (job.live_tracker != "auto" && job.live_tracker != "always" && job.live_tracker != "never")
-    throw ConfigError("--live-tracker must be auto, always or never (not '" + job.live_tracker + "')");
+  const LiveTracker mode = liveTracker(job.live_tracker);
   if (!job.input.empty()) throw ConfigError("give either --input (a recording) or --live, not both");
   if (!job.bounds_m.empty() && (job.bounds_m.size() != 4 || !(job.bounds_m[2] > job.bounds_m[0]) ||
                                 !(job.bounds_m[3] > job.bounds_m[1])))
@@ -382,12 +391,10 @@ RenderResult runLiveView(const RenderJob& job) {
     state.setCsv(&csv);
   }
   RenderResult res;
-  bool remote = job.live_tracker != "always";  // tracks from TRACKS (else the viewer's own)
+  bool remote = mode != LiveTracker::kAlways;  // tracks from TRACKS (else the viewer's own)
   int64_t last_remote_us = -1, last_scan_us = -1;
-  if (job.live_tracker != "never") {
-    tracker_app::PipelineOptions popt;
-    popt.reorder_window_s = 0.1;
-    pipe = std::make_unique<tracker_app::TrackerPipeline>(site, popt);
+  if (mode != LiveTracker::kNever) {
+    pipe = std::make_unique<tracker_app::TrackerPipeline>(site, tracker_app::PipelineOptions{});
     pipe->on_update = [&](const tracker_app::UpdateEvent& ev) {
       ++res.local_updates;
       if (remote) return;
@@ -409,11 +416,10 @@ RenderResult runLiveView(const RenderJob& job) {
     } else {
       std::vector<const sensors::Scan*> scans;
       std::vector<geometry::Pose2> poses;
-      const auto site_poses = tracker_app::sensorPoses(site);
       for (std::size_t i = 0; i < state.sensors().size(); ++i) {
         if (!state.sensors()[i].has_scan) continue;
         scans.push_back(&state.sensors()[i].scan);
-        poses.push_back(site_poses[i]);
+        poses.push_back(state.poses()[i]);
       }
       b = viewBounds(site, scans, poses, state.trackPositions(), vo);
     }
@@ -471,16 +477,16 @@ RenderResult runLiveView(const RenderJob& job) {
       }
       for (const auto& [reason, detail] : sk) skips.skip(reason, detail);
       const int64_t t = wallUtime();
-      if (!tracks.empty() && job.live_tracker != "always") {
+      if (!tracks.empty() && mode != LiveTracker::kAlways) {
         if (!remote) state.resetTracks();
         remote = true;
         last_remote_us = t;
       }
-      if (job.live_tracker != "always")
+      if (mode != LiveTracker::kAlways)
         for (const auto& m : tracks) state.applyTracks(m.t_s, m.tracks, t);
       res.tracks_messages += static_cast<int64_t>(tracks.size());
       // auto: scans keep coming but TRACKS do not -> the viewer tracks the scans itself.
-      if (remote && pipe && job.live_tracker == "auto" &&
+      if (remote && pipe && mode == LiveTracker::kAuto &&
           last_scan_us - (last_remote_us < 0 ? start_us : last_remote_us) >
               static_cast<int64_t>(job.tracks_timeout_s * 1e6)) {
         remote = false;
@@ -509,10 +515,11 @@ RenderResult runLiveView(const RenderJob& job) {
       for (const auto& s : state.sensors()) all &= s.has_scan;
       if (!all && !ending && wallUtime() - start_us < static_cast<int64_t>(job.warmup_s * 1e6)) continue;
       makeRenderer();
+      std::vector<Renderer::SensorView> views;
       for (std::size_t i = 0; i < state.sensors().size(); ++i)
         if (state.sensors()[i].has_scan)
-          renderer->setSensorView(static_cast<int>(i), state.sensors()[i].scan.fovRad(),
-                                  state.sensors()[i].scan.range_max_m);
+          views.push_back({static_cast<int>(i), state.sensors()[i].scan.fovRad(), state.sensors()[i].scan.range_max_m});
+      renderer->setSensorViews(views);
     }
     renderer->options().trails = out.options().trails;
     renderer->options().waypoints = out.options().waypoints;

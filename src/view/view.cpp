@@ -388,11 +388,18 @@ Renderer::Renderer(const site::Site& site, const plot::Bounds& bounds, const Vie
     : impl_(std::make_unique<Impl>(site, nullptr, bounds, options)) {}
 cv::Mat Renderer::draw(const Frame& frame) { return impl_->draw(frame); }
 void Renderer::setSensorView(int sensor, double fov_rad, double range_m) {
-  const auto i = static_cast<std::size_t>(sensor);
-  if (i >= impl_->fov_rad.size()) return;
-  impl_->fov_rad[i] = std::abs(fov_rad);
-  impl_->range_m[i] = std::min(range_m, impl_->opt.view_range_m);
-  impl_->buildBase();
+  setSensorViews({{sensor, fov_rad, range_m}});
+}
+void Renderer::setSensorViews(const std::vector<SensorView>& views) {
+  bool changed = false;
+  for (const auto& v : views) {
+    const auto i = static_cast<std::size_t>(v.sensor);
+    if (i >= impl_->fov_rad.size()) continue;
+    impl_->fov_rad[i] = std::abs(v.fov_rad);
+    impl_->range_m[i] = std::min(v.range_m, impl_->opt.view_range_m);
+    changed = true;
+  }
+  if (changed) impl_->buildBase();
 }
 bool Renderer::hasSensorView(int sensor) const {
   const auto i = static_cast<std::size_t>(sensor);

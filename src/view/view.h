@@ -108,6 +108,12 @@ class Renderer {
   cv::Mat draw(const Frame& frame);
   /// Field of view [rad] and drawn range [m] of site sensor i (redraws the background).
   void setSensorView(int sensor, double fov_rad, double range_m);
+  /// Several at once: the background is redrawn once.
+  struct SensorView {
+    int sensor = 0;
+    double fov_rad = 0, range_m = 0;
+  };
+  void setSensorViews(const std::vector<SensorView>& views);
   bool hasSensorView(int sensor) const;
   /// Where a site point lands in the frames.
   cv::Point toPixel(const Eigen::Vector2d& p) const;
