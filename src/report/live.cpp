@@ -1,11 +1,29 @@
 #include "report/live.h"
 
+#include <cmath>
+
 #include <lcm/lcm-cpp.hpp>
 
 #include "laflector_lcm/tracks_t.hpp"
 #include "laflector_lcm/zone_counts_t.hpp"
 
 namespace laflector::report {
+
+bool trackedPeople(const laflector_lcm::tracks_t& msg, std::vector<TrackedPerson>& people,
+                   std::vector<int64_t>* non_finite) {
+  people.clear();
+  if (msg.ntracks != static_cast<int32_t>(msg.tracks.size()) || msg.ntracks < 0) return false;
+  for (const auto& tr : msg.tracks) {
+    if (tr.state != laflector_lcm::track_t::STATE_CONFIRMED && tr.state != laflector_lcm::track_t::STATE_COASTING)
+      continue;
+    if (!std::isfinite(tr.x) || !std::isfinite(tr.y)) {
+      if (non_finite) non_finite->push_back(tr.id);
+      continue;
+    }
+    people.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0});
+  }
+  return true;
+}
 
 struct LiveZoneCounts::Impl {
   lcm::LCM& lcm;
@@ -18,6 +36,8 @@ struct LiveZoneCounts::Impl {
   analytics::TrackSetBuilder samples;
   std::vector<analytics::LivePerson> people;
   std::vector<std::pair<double, double>> velocities;
+  std::vector<TrackedPerson> tracked;
+  std::vector<int64_t> non_finite;
   LiveZoneCounts::UpdateFn on_update;
 
   Impl(lcm::LCM& l, const site::Site& s, const analytics::AnalyticsOptions& o, std::string out)
@@ -25,27 +45,23 @@ struct LiveZoneCounts::Impl {
 
   void onTracks(const lcm::ReceiveBuffer*, const std::string& channel, const laflector_lcm::tracks_t* msg) {
     ++messages;
-    if (msg->ntracks != static_cast<int32_t>(msg->tracks.size()) || msg->ntracks < 0) {
+    non_finite.clear();
+    if (!trackedPeople(*msg, tracked, &non_finite)) {
       skips.skip("bad tracks_t", channel + ": ntracks does not match the array");
       return;
     }
+    for (const int64_t id : non_finite) skips.skip("non-finite track position", channel + ": track " + std::to_string(id));
     const double t_s = static_cast<double>(msg->utime) * 1e-6;
     people.clear();
     velocities.clear();
-    for (const auto& tr : msg->tracks) {
-      if (tr.state != laflector_lcm::track_t::STATE_CONFIRMED && tr.state != laflector_lcm::track_t::STATE_COASTING)
-        continue;
-      if (!std::isfinite(tr.x) || !std::isfinite(tr.y)) {
-        skips.skip("non-finite track position", channel + ": track " + std::to_string(tr.id));
-        continue;
-      }
-      people.push_back({tr.id, tr.x, tr.y});
+    for (const auto& tr : tracked) {
+      people.push_back({tr.id, tr.x_m, tr.y_m});
       analytics::TrackSample s;
       s.t_s = t_s;
-      s.x_m = tr.x;
-      s.y_m = tr.y;
-      s.vx_mps = std::isfinite(tr.vx) ? tr.vx : 0.0;
-      s.vy_mps = std::isfinite(tr.vy) ? tr.vy : 0.0;
+      s.x_m = tr.x_m;
+      s.y_m = tr.y_m;
+      s.vx_mps = tr.vx_mps;
+      s.vy_mps = tr.vy_mps;
       samples.add(tr.id, s);
       velocities.emplace_back(s.vx_mps, s.vy_mps);
     }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "analytics/live_counter.h"
 #include "analytics/tracks.h"
@@ -15,8 +16,25 @@
 namespace lcm {
 class LCM;
 }
+namespace laflector_lcm {
+class tracks_t;
+}
 
 namespace laflector::report {
+
+/// A person of a TRACKS message (site frame).
+struct TrackedPerson {
+  int64_t id = 0;
+  double x_m = 0, y_m = 0, vx_mps = 0, vy_mps = 0;
+};
+
+/// The people of a TRACKS message: its confirmed and coasting tracks with a
+/// finite position, in message order (a non-finite velocity reads 0). False,
+/// and no people, when ntracks does not match the array. The ids of
+/// confirmed/coasting tracks left out for a non-finite position go to
+/// `non_finite` when given.
+bool trackedPeople(const laflector_lcm::tracks_t& msg, std::vector<TrackedPerson>& people,
+                   std::vector<int64_t>* non_finite = nullptr);
 
 class LiveZoneCounts {
  public:

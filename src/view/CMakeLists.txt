@@ -3,4 +3,4 @@
 laflector_add_library(view
   SOURCES view.cpp run_view.cpp live_view.cpp view_output.cpp view_cli.cpp
   DEPS laflector::plot laflector::analytics laflector::tracker_app laflector::sensors laflector::sensors_live laflector::detection
-       laflector::lcm_types CLI11::CLI11 opencv_imgcodecs opencv_videoio opencv_highgui)
+       laflector::report laflector::lcm_types CLI11::CLI11 opencv_imgcodecs opencv_videoio opencv_highgui)

@@ -28,6 +28,7 @@
 #include "common/skip_counter.h"
 #include "common/time.h"
 #include "detection/lcm_detection_codec.h"
+#include "report/live.h"
 #include "sensors/lcm_live_source.h"
 #include "tracker_app/tracker_pipeline.h"
 #include "view/view.h"
@@ -67,17 +68,14 @@ class Handler {
   Handler(const site::Site& site, Inbox& inbox) : site_(site), inbox_(inbox) {}
 
   void onTracks(const lcm::ReceiveBuffer*, const std::string& channel, const laflector_lcm::tracks_t* msg) {
+    // The people the tracker reports, as laflector-report counts them.
+    std::vector<report::TrackedPerson> people;
+    const bool ok = report::trackedPeople(*msg, people);
     TracksMsg m;
     m.t_s = static_cast<double>(msg->utime) * 1e-6;
-    for (const auto& tr : msg->tracks) {
-      // The people the tracker reports: confirmed and coasting (as laflector-report counts them).
-      if (tr.state != laflector_lcm::track_t::STATE_CONFIRMED && tr.state != laflector_lcm::track_t::STATE_COASTING)
-        continue;
-      if (!std::isfinite(tr.x) || !std::isfinite(tr.y)) continue;
-      m.tracks.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0});
-    }
+    for (const auto& p : people) m.tracks.push_back({p.id, p.x_m, p.y_m, p.vx_mps, p.vy_mps});
     std::lock_guard<std::mutex> lock(inbox_.mutex);
-    if (msg->ntracks != static_cast<int32_t>(msg->tracks.size())) {
+    if (!ok) {
       inbox_.skips.emplace_back("bad tracks_t", channel + ": ntracks does not match the array");
       return;
     }
