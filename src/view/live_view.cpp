@@ -407,6 +407,7 @@ RenderResult runLiveView(const RenderJob& job) {
   g_interrupted = 0;
   const auto previous = std::signal(SIGINT, [](int) { g_interrupted = 1; });
   int64_t start_us = wallUtime();
+  FrameSink out(job, vo, "space pause  t trails  w way-points  p points  q quit");
   const auto makeRenderer = [&] {
     plot::Bounds b;
     if (!job.bounds_m.empty()) {
@@ -422,10 +423,10 @@ RenderResult runLiveView(const RenderJob& job) {
       b = viewBounds(site, scans, poses, state.trackPositions(), vo);
     }
     renderer = std::make_unique<Renderer>(site, b, vo);
+    out.setToggles(renderer->options());
   };
   if (!job.bounds_m.empty()) makeRenderer();
 
-  FrameSink out(job, vo, "space pause  t trails  w way-points  p points  q quit");
   Progress progress("live", job.duration_s > 0 ? static_cast<int64_t>(job.duration_s * 10) : 0,
                     vo.progress && !job.window);
   // Listening (and the window is up): --duration counts from here.
@@ -519,9 +520,6 @@ RenderResult runLiveView(const RenderJob& job) {
           views.push_back({static_cast<int>(i), state.sensors()[i].scan.fovRad(), state.sensors()[i].scan.range_max_m});
       renderer->setSensorViews(views);
     }
-    renderer->options().trails = out.options().trails;
-    renderer->options().waypoints = out.options().waypoints;
-    renderer->options().raw_points = out.options().raw_points;
     cv::Mat img;
     if (paused) {
       img = frozen;

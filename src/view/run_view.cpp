@@ -21,14 +21,12 @@ namespace fs = std::filesystem;
 /// speed, t toggles trails, w way-points, p raw points, q/Esc quits.
 int64_t runWindow(Renderer& r, const RenderJob& job, const ViewOptions& vo, double t0, double t1) {
   FrameSink sink(job, vo, "");
+  sink.setToggles(r.options());
   double t = t0, speed = vo.speed;
   bool paused = false;
   const double frame_s = 1.0 / vo.fps;
   const int delay_ms = std::max(1, static_cast<int>(std::lround(1000.0 * frame_s)));
   while (true) {
-    r.options().trails = sink.options().trails;
-    r.options().waypoints = sink.options().waypoints;
-    r.options().raw_points = sink.options().raw_points;
     cv::Mat img = r.render(t);
     if (paused) FrameSink::markPaused(img);
     char help[160];
@@ -36,7 +34,7 @@ int64_t runWindow(Renderer& r, const RenderJob& job, const ViewOptions& vo, doub
                   "space pause  \xE2\x86\x90/\xE2\x86\x92 seek 5 s  ,/. step  Home/End  +/- speed (%gx)  t trails  "
                   "w way-points  q quit",
                   speed);
-    plot::putText(img, help, {60, img.rows - 22}, 12, plot::kMuted);
+    sink.setHelp(help);
     const ViewKey key = sink.show(img, delay_ms);
     if (job.exit_after_frames > 0 && sink.frames() >= job.exit_after_frames) break;
     if (key == ViewKey::kQuit || sink.closed()) break;

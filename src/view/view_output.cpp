@@ -42,7 +42,7 @@ cv::VideoWriter openVideo(const std::string& path, const ViewOptions& o) {
 }
 
 FrameSink::FrameSink(const RenderJob& job, const ViewOptions& o, std::string help)
-    : job_(job), options_(o), help_(std::move(help)) {
+    : job_(job), help_(std::move(help)) {
   for (const auto& f : {job.video_out, job.screenshot, job.snapshot}) {
     const auto parent = std::filesystem::path(f).parent_path();
     if (!f.empty() && !parent.empty()) std::filesystem::create_directories(parent);
@@ -82,9 +82,11 @@ ViewKey FrameSink::show(const cv::Mat& frame, int wait_ms) {
     throw InputError(job_.screenshot + ": cannot write");
   const int code = cv::waitKeyEx(std::max(1, wait_ms));
   if (cv::getWindowProperty(kWindow, cv::WND_PROP_VISIBLE) < 1) closed_ = true;
-  if (code == 't') options_.trails = !options_.trails;
-  if (code == 'w') options_.waypoints = !options_.waypoints;
-  if (code == 'p') options_.raw_points = !options_.raw_points;
+  if (toggles_) {
+    if (code == 't') toggles_->trails = !toggles_->trails;
+    if (code == 'w') toggles_->waypoints = !toggles_->waypoints;
+    if (code == 'p') toggles_->raw_points = !toggles_->raw_points;
+  }
   return viewKey(code);
 }
 

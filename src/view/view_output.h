@@ -28,23 +28,26 @@ class FrameSink {
   /// is the key line drawn into window frames.
   FrameSink(const RenderJob& job, const ViewOptions& o, std::string help);
   ~FrameSink();
+  /// Replaces the key line drawn into window frames.
+  void setHelp(std::string help) { help_ = std::move(help); }
+  /// The options the window's toggles (t trails, w way-points, p raw points)
+  /// switch: the renderer's (which must outlive this sink).
+  void setToggles(ViewOptions& o) { toggles_ = &o; }
   /// Writes `img` to the video, shows it (window), keeps it for the snapshot;
-  /// handles the toggles (t trails, w way-points, p raw points) into the
-  /// options it holds and returns the key pressed. `wait_ms` is how long
+  /// applies the toggles and returns the key pressed. `wait_ms` is how long
   /// the window waits for a key (>= 1).
   ViewKey show(const cv::Mat& img, int wait_ms = 1);
   /// Draws the "paused" label into a frame.
   static void markPaused(cv::Mat& img);
   /// The window was closed by its user.
   bool closed() const { return closed_; }
-  ViewOptions& options() { return options_; }
   int64_t frames() const { return frames_; }
   /// Writes the snapshot, closes video and window (idempotent).
   void finish();
 
  private:
   const RenderJob& job_;
-  ViewOptions options_;
+  ViewOptions* toggles_ = nullptr;
   std::string help_;
   cv::VideoWriter video_;
   cv::Mat last_;
