@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <ctime>
 #include <deque>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -381,8 +380,7 @@ RenderResult runLiveView(const RenderJob& job) {
   LiveState state(site, job);
   std::ofstream csv;
   if (!job.save_tracks.empty()) {
-    const auto parent = std::filesystem::path(job.save_tracks).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
+    createParentDirectory(job.save_tracks);
     csv.open(job.save_tracks);
     if (!csv) throw InputError(job.save_tracks + ": cannot write");
     csv << "t,track_id,x,y,vx,vy\n";

@@ -72,8 +72,7 @@ RenderResult runView(const RenderJob& job) {
   const site::Site site = site::loadSite(job.site_path);
   std::unique_ptr<analytics::TrackSet> tracks;
   if (!job.tracks_csv.empty()) tracks = std::make_unique<analytics::TrackSet>(analytics::loadTracksCsv(job.tracks_csv));
-  const auto parent = fs::path(job.save_tracks).parent_path();
-  if (!job.save_tracks.empty() && !parent.empty()) fs::create_directories(parent);
+  createParentDirectory(job.save_tracks);
   const Recording rec = loadRecording(site, job.input, tracks.get(), job.view);
   if (!job.save_tracks.empty()) analytics::saveTracksCsv(rec.tracks, job.save_tracks);
   RenderResult res;

@@ -30,6 +30,11 @@ ViewKey viewKey(int code) {
   }
 }
 
+void createParentDirectory(const std::string& file) {
+  const auto parent = std::filesystem::path(file).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+}
+
 cv::VideoWriter openVideo(const std::string& path, const ViewOptions& o) {
   const std::string ext = std::filesystem::path(path).extension().string();
   int fourcc = 0;
@@ -43,10 +48,7 @@ cv::VideoWriter openVideo(const std::string& path, const ViewOptions& o) {
 
 FrameSink::FrameSink(const RenderJob& job, const ViewOptions& o, std::string help)
     : job_(job), help_(std::move(help)) {
-  for (const auto& f : {job.video_out, job.screenshot, job.snapshot}) {
-    const auto parent = std::filesystem::path(f).parent_path();
-    if (!f.empty() && !parent.empty()) std::filesystem::create_directories(parent);
-  }
+  for (const auto& f : {job.video_out, job.screenshot, job.snapshot}) createParentDirectory(f);
   if (!job.video_out.empty()) video_ = openVideo(job.video_out, o);
   if (job.window) {
     // WINDOW_NORMAL + an explicit size: without a window manager (Xvfb) Qt

@@ -19,6 +19,10 @@ enum class ViewKey { kNone, kQuit, kPause, kSeekBack, kSeekForward, kStepBack, k
 /// space pause, q/Esc quit, left/right seek, ','/'.' step, Home/End, +/- speed.
 ViewKey viewKey(int code);
 
+/// Creates the folder `file` goes into (nothing for an empty name or one
+/// without a folder).
+void createParentDirectory(const std::string& file);
+
 /// Opens the video writer (.mp4 mp4v, .avi MJPG); throws ConfigError/InputError.
 cv::VideoWriter openVideo(const std::string& path, const ViewOptions& o);
 
