@@ -388,7 +388,7 @@ RenderResult runLiveView(const RenderJob& job) {
   }
   RenderResult res;
   bool remote = mode != LiveTracker::kAlways;  // tracks from TRACKS (else the viewer's own)
-  int64_t last_remote_us = -1, last_scan_us = -1;
+  int64_t last_remote_us = -1, last_data_us = -1;  // newest TRACKS; newest scan or detections fed
   if (mode != LiveTracker::kNever) {
     pipe = std::make_unique<tracker_app::TrackerPipeline>(site, tracker_app::PipelineOptions{});
     pipe->on_update = [&](const tracker_app::UpdateEvent& ev) {
@@ -448,8 +448,8 @@ RenderResult runLiveView(const RenderJob& job) {
       if (pipe) pipe->addScan(k, scan);
       if (renderer && !renderer->hasSensorView(k))
         renderer->setSensorView(k, scan.fovRad(), scan.range_max_m);
-      last_scan_us = wallUtime();
-      state.addScan(k, std::move(scan), pipe.get(), last_scan_us);
+      last_data_us = wallUtime();
+      state.addScan(k, std::move(scan), pipe.get(), last_data_us);
     }
     {
       std::vector<std::pair<std::string, std::string>> sk;
@@ -465,6 +465,7 @@ RenderResult runLiveView(const RenderJob& job) {
           if (inbox.detections[i]) {
             if (pipe) pipe->addDetections(static_cast<int>(i), *inbox.detections[i]);
             state.addDetections(static_cast<int>(i), *inbox.detections[i], t);
+            last_data_us = t;
           }
           inbox.status[i].reset();
           inbox.detections[i].reset();
@@ -482,9 +483,9 @@ RenderResult runLiveView(const RenderJob& job) {
       if (mode != LiveTracker::kAlways)
         for (const auto& m : tracks) state.applyTracks(m.t_s, m.tracks, t);
       res.tracks_messages += static_cast<int64_t>(tracks.size());
-      // auto: scans keep coming but TRACKS do not -> the viewer tracks the scans itself.
+      // auto: scans or detections keep coming but TRACKS do not -> the viewer tracks them itself.
       if (remote && pipe && mode == LiveTracker::kAuto &&
-          last_scan_us - (last_remote_us < 0 ? start_us : last_remote_us) >
+          last_data_us - (last_remote_us < 0 ? start_us : last_remote_us) >
               static_cast<int64_t>(job.tracks_timeout_s * 1e6)) {
         remote = false;
         state.resetTracks();
@@ -494,8 +495,8 @@ RenderResult runLiveView(const RenderJob& job) {
       // Release what the reorder window holds once every sensor went quiet
       // for a window (as laflector-tracker --live does); until then the
       // window keeps scans of different sensors in stamp order.
-      if (pipe->pending() > 0 && last_scan_us >= 0 &&
-          wallUtime() - last_scan_us > static_cast<int64_t>(pipe->options().reorder_window_s * 1e6))
+      if (pipe->pending() > 0 && last_data_us >= 0 &&
+          wallUtime() - last_data_us > static_cast<int64_t>(pipe->options().reorder_window_s * 1e6))
         pipe->flush();
     }
     res.messages += source.received();

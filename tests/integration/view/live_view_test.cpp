@@ -63,6 +63,7 @@ struct SceneOptions {
   int detections_sensor = -1;
   Eigen::Vector2d detection{0, 0};
   bool zone_counts = false;   ///< ZONE_COUNTS (10 Hz) with kCounts
+  bool scans = true;          ///< send the scans (else the scene's span carries only the rest)
 };
 
 /// The ZONE_COUNTS the scene sends: 7 people, 5 in "centre", door 3 in 4 out.
@@ -168,6 +169,10 @@ Scene makeScene(const std::string& name, const SceneOptions& so = {}) {
       events.push_back({t, "ZONE_COUNTS", buf});
     }
   }
+  if (!so.scans)
+    events.erase(std::remove_if(events.begin(), events.end(),
+                                [&](const Event& e) { return s.site.findByChannel(e.channel) != nullptr; }),
+                 events.end());
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
   s.play_log = s.dir + "/play.lcmlog";
   lcm::LogFile out(s.play_log, "w");
@@ -220,6 +225,13 @@ std::vector<Row> readRows(const std::string& path) {
     }
   }
   return rows;
+}
+
+/// Rows of a --save-tracks CSV as tracks by utime (like Scene::tracks).
+std::map<int64_t, std::vector<SentTrack>> byUtime(const std::vector<Row>& rows) {
+  std::map<int64_t, std::vector<SentTrack>> out;
+  for (const auto& row : rows) out[std::llround(row.t * 1e6)].push_back({row.id, row.x, row.y});
+  return out;
 }
 
 /// The sent TRACKS message of stamp t [s] (printed with 6 decimals).
@@ -521,8 +533,7 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   const auto rows = readRows(s.dir + "/recv.csv");
   ASSERT_GT(rows.size(), 20u) << out;
   const double t_last = rows.back().t;
-  std::map<int64_t, std::vector<SentTrack>> drawn;
-  for (const auto& row : rows) drawn[std::llround(row.t * 1e6)].push_back({row.id, row.x, row.y});
+  const auto drawn = byUtime(rows);
   const auto& shown = drawn.rbegin()->second;
   std::ifstream gt(s.dir + "/sim/gt_tracks.csv");
   std::string line;
@@ -636,6 +647,37 @@ TEST(LiveViewTest, DetectionsAndZoneCountsFromLcmAreDrawn) {
   f.counts.people_total = 2;
   cv::absdiff(last(block), ren.draw(f)(block), diff);
   EXPECT_GT(cv::countNonZero(diff.reshape(1)), 20);
+}
+
+TEST(LiveViewTest, NodesSendingOnlyDetectionsAreTrackedByTheViewerInAutoMode) {
+  // No scans, no TRACKS: room_east's node sends only DETECTIONS_ (one person
+  // standing 3 m ahead, 0.5 m left). --live-tracker auto hands over to the
+  // viewer's tracker, which tracks the detections.
+  SceneOptions so;
+  so.tracks = false;
+  so.scans = false;
+  so.detections_sensor = 1;
+  so.detection = Eigen::Vector2d(3.0, 0.5);
+  const Scene s = makeScene("live_detections_only", so);
+  ASSERT_TRUE(s.scans.empty());
+  int rc = -1;
+  const std::string out = runLive(s, "--duration 6", &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("(viewer's tracker)"), std::string::npos) << out;
+  // The viewer's track stands on the detection, and is drawn there.
+  const Eigen::Vector2d p = tracker_app::sensorPoses(s.site)[1] * so.detection;
+  const auto rows = readRows(s.dir + "/recv.csv");
+  ASSERT_GT(rows.size(), 10u) << out;
+  const double t_last = rows.back().t;
+  const auto drawn = byUtime(rows);
+  const auto& shown = drawn.rbegin()->second;
+  ASSERT_EQ(shown.size(), 1u);
+  EXPECT_LT((Eigen::Vector2d(shown[0].x, shown[0].y) - p).norm(), 0.1);
+  const cv::Mat last = cv::imread(s.dir + "/last.png");
+  ASSERT_FALSE(last.empty()) << out;
+  ViewOptions o;
+  Renderer ren(s.site, bounds(), o);
+  EXPECT_EQ(checkTracks(last, {0, 0}, shown, ren, emptyFrame(ren), drawn, t_last), 1);
 }
 
 TEST(LiveViewTest, BadUrlAndFlagsAreOneLineErrors) {
