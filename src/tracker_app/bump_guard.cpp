@@ -57,7 +57,7 @@ std::vector<BumpEvent> BumpGuard::takeNewEvents() {
   return out;
 }
 
-BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const std::vector<geometry::Pose2>& poses) {
+BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const site::Site& site) {
   Verdict v;
   if (k < 0 || k >= static_cast<int>(sensors_.size())) return v;
   PerSensor& p = sensors_[static_cast<std::size_t>(k)];
@@ -96,6 +96,8 @@ BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const std::v
     if (nsToSeconds(scan.stamp_ns - p.collected.front().stamp_ns) >= o_.recalibrate_collect_s) {
       std::vector<const calibration::StaticEnvironment*> refs;
       for (const auto& s : sensors_) refs.push_back(s.watch.hasReference() ? &s.watch.reference() : nullptr);
+      std::vector<geometry::Pose2> poses;
+      for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
       const calibration::InPlaceRecalibration r = calibration::recalibrateInPlace(
           refs, poses, static_cast<std::size_t>(k), {p.name, p.collected}, o_);
       const geometry::Pose2 d = poses[static_cast<std::size_t>(k)].inverse() * r.pose;

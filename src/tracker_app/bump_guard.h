@@ -33,9 +33,9 @@ class BumpGuard {
     geometry::Pose2 pose;               ///< the new T_site_sensor when recalibrated
     std::vector<sensors::Scan> scans;   ///< the scans it was estimated from (to relearn the background)
   };
-  /// One valid scan of sensor k (poses: the site's current poses). Events
-  /// are appended to events().
-  Verdict add(int k, const sensors::Scan& scan, const std::vector<geometry::Pose2>& poses);
+  /// One valid scan of sensor k (site: the site with its current poses,
+  /// read only when recalibrating). Events are appended to events().
+  Verdict add(int k, const sensors::Scan& scan, const site::Site& site);
 
   /// Whether one scan of sensor k matches its reference (true without a
   /// reference or a verdict): the offline warm-up learns only such scans, so

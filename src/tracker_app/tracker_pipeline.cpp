@@ -122,7 +122,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   auto& det = detectors_[sensor];
   detectorFor(sensor);
   if (bump_) {
-    BumpGuard::Verdict v = bump_->add(sensor, scan, sensorPoses(site_));
+    BumpGuard::Verdict v = bump_->add(sensor, scan, site_);
     if (v.recalibrated) {
       // Resume with the new pose and a background learnt from the scans it
       // was estimated from (the old one describes the old view).
