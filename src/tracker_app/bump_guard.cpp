@@ -118,7 +118,6 @@ BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const site::
         v.scans = std::move(p.collected);
         p.collected.clear();
         v.use = false;  // this scan is part of the new reference; track from the next
-        ++p.excluded;
         return v;
       }
       std::snprintf(buf, sizeof buf, "sensor %s: recalibration at t=%.3f s refused (%s); trying again", p.name.c_str(),
@@ -131,7 +130,6 @@ BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const site::
     }
   }
   v.use = p.watch.useDetections();
-  if (!v.use) ++p.excluded;
   return v;
 }
 

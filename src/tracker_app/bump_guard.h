@@ -44,11 +44,9 @@ class BumpGuard {
 
   const calibration::BumpWatch& watch(int k) const { return sensors_[static_cast<std::size_t>(k)].watch; }
   const std::string& referencePath(int k) const { return sensors_[static_cast<std::size_t>(k)].reference_path; }
-  int64_t excludedScans(int k) const { return sensors_[static_cast<std::size_t>(k)].excluded; }
   /// Accepted in-place recalibrations of sensor k so far.
   int recalibrations(int k) const { return sensors_[static_cast<std::size_t>(k)].recalibrations; }
   const std::vector<calibration::BumpEvent>& events() const { return events_; }
-  const calibration::BumpWatchOptions& options() const { return o_; }
   /// Events since the last call (for logging as they happen).
   std::vector<calibration::BumpEvent> takeNewEvents();
 
@@ -57,7 +55,6 @@ class BumpGuard {
     std::string name, reference_path;
     calibration::BumpWatch watch;
     std::vector<sensors::Scan> collected;  ///< scans since BUMPED (auto-recalibration)
-    int64_t excluded = 0;
     int recalibrations = 0;
   };
   calibration::BumpWatchOptions o_;
