@@ -196,11 +196,10 @@ const char* bumpEventName(BumpEvent::Kind k) {
 }
 
 BumpWatch::BumpWatch(StaticEnvironment reference, BumpWatchOptions options)
-    : ref_(std::move(reference)), o_(options), has_ref_(true), state_(BumpState::kOk) {}
+    : ref_(std::move(reference)), o_(options), state_(BumpState::kOk) {}
 
 void BumpWatch::setReference(StaticEnvironment reference) {
   ref_ = std::move(reference);
-  has_ref_ = true;
   state_ = BumpState::kOk;
   window_.clear();
   matched_ = mismatched_ = 0;
@@ -213,7 +212,7 @@ bool BumpWatch::useDetections() const {
 }
 
 bool BumpWatch::add(const sensors::Scan& scan) {
-  if (!has_ref_) return false;
+  if (!hasReference()) return false;
   Entry e{scan.stamp_ns, 0, 0};
   countBumpEvidence(ref_.static_range_m, scan, o_.check.match_tolerance_m, e.matched, e.mismatched);
   window_.push_back(e);

@@ -142,7 +142,7 @@ class BumpWatch {
   BumpWatch() = default;  ///< no reference
   BumpWatch(StaticEnvironment reference, BumpWatchOptions options);
 
-  bool hasReference() const { return has_ref_; }
+  bool hasReference() const { return state_ != BumpState::kNoReference; }
   const StaticEnvironment& reference() const { return ref_; }
   /// Adds one scan; true when the state changed (see state()).
   bool add(const sensors::Scan& scan);
@@ -165,7 +165,6 @@ class BumpWatch {
   };
   StaticEnvironment ref_;
   BumpWatchOptions o_;
-  bool has_ref_ = false;
   std::deque<Entry> window_;
   int64_t matched_ = 0, mismatched_ = 0;
   double mismatch_ = -1.0;
