@@ -147,11 +147,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
     if (csv) csv->write(ev.stamp_ns, *ev.tracks, site);
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
-    if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
-    if (e.kind == calibration::BumpEvent::Kind::kRecalibrated && !o.recalibrated_out.empty()) {
-      const std::string path = saveRecalibratedSite(pipe, o.recalibrated_out);
-      if (!o.quiet) std::cerr << "laflector-tracker: recalibrated site written to " << path << "\n";
-    }
+    onBumpEvent(pipe, e, o.recalibrated_out, o.quiet);
     result.bump_events.push_back(e);
   };
   if (!o.quiet)

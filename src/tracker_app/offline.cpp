@@ -127,11 +127,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     r.max_concurrent = std::max(r.max_concurrent, confirmed);
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
-    if (!o.quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
-    if (e.kind == calibration::BumpEvent::Kind::kRecalibrated && !o.recalibrated_out.empty()) {
-      const std::string path = saveRecalibratedSite(pipe, o.recalibrated_out);
-      if (!o.quiet) std::cerr << "laflector-tracker: recalibrated site written to " << path << "\n";
-    }
+    onBumpEvent(pipe, e, o.recalibrated_out, o.quiet);
   };
 
   // Single-sensor site: every scan of the recording's one scan topic feeds

@@ -1,6 +1,7 @@
 #include "tracker_app/recalibrated_site.h"
 
 #include <filesystem>
+#include <iostream>
 
 #include "calibration/map_io.h"
 #include "common/error.h"
@@ -39,6 +40,15 @@ std::string saveRecalibratedSite(const TrackerPipeline& pipe, const std::string&
   const std::string path = (fs::path(dir) / "site.yaml").string();
   site::saveSite(site, path);
   return path;
+}
+
+void onBumpEvent(const TrackerPipeline& pipe, const calibration::BumpEvent& e, const std::string& recalibrated_out,
+                 bool quiet) {
+  if (!quiet) std::cerr << "laflector-tracker: " << e.message << "\n";
+  if (e.kind == calibration::BumpEvent::Kind::kRecalibrated && !recalibrated_out.empty()) {
+    const std::string path = saveRecalibratedSite(pipe, recalibrated_out);
+    if (!quiet) std::cerr << "laflector-tracker: recalibrated site written to " << path << "\n";
+  }
 }
 
 }  // namespace laflector::tracker_app

@@ -14,4 +14,10 @@ namespace laflector::tracker_app {
 /// Returns DIR/site.yaml. Throws Error when it cannot write.
 std::string saveRecalibratedSite(const TrackerPipeline& pipe, const std::string& dir);
 
+/// The tracker's handling of one bump event (pipe.on_bump): logs it to
+/// stderr unless `quiet` and, on kRecalibrated with a non-empty
+/// `recalibrated_out`, saves the site there (saveRecalibratedSite).
+void onBumpEvent(const TrackerPipeline& pipe, const calibration::BumpEvent& e, const std::string& recalibrated_out,
+                 bool quiet);
+
 }  // namespace laflector::tracker_app
