@@ -70,11 +70,16 @@ const detection::DetectionPipeline* TrackerPipeline::detector(int sensor) const 
 
 std::size_t TrackerPipeline::pending() const { return impl_->buffer.pending(); }
 
+std::unique_ptr<detection::DetectionPipeline> TrackerPipeline::newDetector(int sensor) const {
+  const site::SensorConfig& cfg = site_.sensors[sensor];
+  return std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+}
+
 detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
   auto& det = detectors_[sensor];
   if (!det) {
     const site::SensorConfig& cfg = site_.sensors[sensor];
-    det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+    det = newDetector(sensor);
     if (!options_.background_dir.empty() && options_.detector.use_background) {
       const std::string path = calibration::findBackgroundFile(options_.background_dir, cfg.name);
       if (!path.empty())
@@ -128,7 +133,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
       // was estimated from (the old one describes the old view).
       site_.sensors[sensor].pose = v.pose;
       visibility_->setPose(sensor, v.pose);
-      det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+      det = newDetector(sensor);
       if (options_.detector.use_background) {
         mapping::BackgroundModel bg(options_.detector.background);
         for (const auto& s : v.scans) bg.update(s);
@@ -156,7 +161,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
     ++c.dropped;
     c.last_error = e.what();
     skips_.skip("scan geometry changed: background restarted", cfg.name);
-    det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+    det = newDetector(sensor);
     return;
   }
   auto person = std::make_shared<std::vector<uint8_t>>(scan.size(), 1);

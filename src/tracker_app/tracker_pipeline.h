@@ -105,6 +105,8 @@ class TrackerPipeline {
  private:
   struct Impl;
   detection::DetectionPipeline& detectorFor(int sensor);
+  /// A fresh detector (no background) for sensor `sensor` with the pipeline's options.
+  std::unique_ptr<detection::DetectionPipeline> newDetector(int sensor) const;
   void runReleased(std::vector<Item>&& items);
   site::Site site_;
   PipelineOptions options_;
