@@ -26,12 +26,6 @@ using geometry::Pose2;
 
 namespace {
 
-std::vector<Pose2> sensorPosesOf(const site::Site& site) {
-  std::vector<Pose2> poses;
-  for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
-  return poses;
-}
-
 void publishSummary(const std::string& url, const site::Site& site, const CalibrationResult& r) {
   lcm::LCM lc(url);
   if (!lc.good()) throw ConfigError("--lcm-url: cannot open LCM at '" + url + "'");
@@ -186,7 +180,7 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   CalibrationResult r;
   if (recal) {
     const Pose2 before = *site.sensors[recal_k].pose;
-    r = recalibrateSensor(models, sensorPosesOf(site), recal_k, ordered[recal_k], co);
+    r = recalibrateSensor(models, site::sensorPoses(site), recal_k, ordered[recal_k], co);
     const Pose2 d = before.inverse() * r.T_site_sensor[recal_k];
     char buf[256];
     std::snprintf(buf, sizeof buf, "recalibrated %s: moved %.1f cm, %.2f deg (in its old frame: %.3f, %.3f m)\n",

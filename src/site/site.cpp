@@ -198,6 +198,13 @@ std::string siteToYaml(const Site& site) {
   return o.str();
 }
 
+std::vector<geometry::Pose2> sensorPoses(const Site& site) {
+  std::vector<geometry::Pose2> poses;
+  poses.reserve(site.sensors.size());
+  for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
+  return poses;
+}
+
 void saveSite(const Site& site, const std::string& path) {
   std::ofstream f(path);
   if (!f) throw Error(path + ": cannot write the site file");

@@ -64,6 +64,9 @@ struct Site {
   bool allPosesKnown() const;
 };
 
+/// Site-frame pose of every sensor, in site order (identity where the site has none).
+std::vector<geometry::Pose2> sensorPoses(const Site& site);
+
 /// Loads and validates a site file; throws ConfigError naming the file and key.
 Site loadSite(const std::string& path);
 /// Parses from a string (tests); `where` names it in messages.

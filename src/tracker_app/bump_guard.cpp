@@ -96,8 +96,7 @@ BumpGuard::Verdict BumpGuard::add(int k, const sensors::Scan& scan, const site::
     if (nsToSeconds(scan.stamp_ns - p.collected.front().stamp_ns) >= o_.recalibrate_collect_s) {
       std::vector<const calibration::StaticEnvironment*> refs;
       for (const auto& s : sensors_) refs.push_back(s.watch.hasReference() ? &s.watch.reference() : nullptr);
-      std::vector<geometry::Pose2> poses;
-      for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
+      const std::vector<geometry::Pose2> poses = site::sensorPoses(site);
       const calibration::InPlaceRecalibration r = calibration::recalibrateInPlace(
           refs, poses, static_cast<std::size_t>(k), {p.name, p.collected}, o_);
       const geometry::Pose2 d = poses[static_cast<std::size_t>(k)].inverse() * r.pose;

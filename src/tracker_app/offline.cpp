@@ -54,7 +54,7 @@ struct ConfirmedRow {
 
 // Longest continuous stay of one confirmed track on static structure.
 void staticStructureCheck(const TrackerPipeline& pipe, const std::vector<ConfirmedRow>& rows, OfflineResult& r) {
-  const auto poses = sensorPoses(pipe.site());
+  const auto poses = site::sensorPoses(pipe.site());
   std::map<int64_t, std::pair<int64_t, int64_t>> run;  // id -> (start, last) of the current run
   for (const auto& row : rows) {
     bool on_static = false;
@@ -216,7 +216,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   if (const BumpGuard* g = pipe.bumpGuard()) r.bump_events = g->events();
   r.rows = static_cast<int64_t>(r.track_rows.size());
   staticStructureCheck(pipe, confirmed_rows, r);
-  const auto poses = sensorPoses(site);
+  const auto poses = site::sensorPoses(site);
   for (std::size_t s = 0; s < site.sensors.size(); ++s) {
     const auto* det = pipe.detector(static_cast<int>(s));
     const auto* bg = det ? det->background() : nullptr;

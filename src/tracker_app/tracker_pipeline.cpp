@@ -24,12 +24,6 @@ struct TrackerPipeline::Impl {
   fusion::ReorderBuffer<Item> buffer;
 };
 
-std::vector<geometry::Pose2> sensorPoses(const site::Site& site) {
-  std::vector<geometry::Pose2> poses;
-  for (const auto& s : site.sensors) poses.push_back(s.poseOrIdentity());
-  return poses;
-}
-
 TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
     : site_(std::move(site)),
       options_(std::move(options)),
@@ -40,7 +34,7 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   counters_.resize(site_.sensors.size());
   detectors_.resize(site_.sensors.size());
   has_scans_.assign(site_.sensors.size(), 0);
-  visibility_ = std::make_unique<fusion::ScanVisibility>(sensorPoses(site_), options_.visibility);
+  visibility_ = std::make_unique<fusion::ScanVisibility>(site::sensorPoses(site_), options_.visibility);
   tracker_.setOracle(visibility_.get());
   tracker_.setClutterMap(&clutter_);
   impl_ = std::make_unique<Impl>(secondsToNs(options_.reorder_window_s), &skips_);

@@ -124,7 +124,7 @@ class TrackerPipeline {
   std::vector<tracking::TrackView> published_;
 };
 
-/// Site-frame pose of every sensor (identity where the site has none).
-std::vector<geometry::Pose2> sensorPoses(const site::Site& site);
+/// Site-frame pose of every sensor (site::sensorPoses; kept here for existing callers).
+using site::sensorPoses;
 
 }  // namespace laflector::tracker_app

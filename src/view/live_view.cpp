@@ -167,7 +167,7 @@ LiveTracker liveTracker(const std::string& name) {
 class LiveState {
  public:
   LiveState(const site::Site& site, const RenderJob& job)
-      : site_(site), job_(job), poses_(tracker_app::sensorPoses(site)), sensors_(site.sensors.size()),
+      : site_(site), job_(job), poses_(site::sensorPoses(site)), sensors_(site.sensors.size()),
         counter_(std::make_unique<analytics::LiveCounter>(site)) {}
 
   struct Sensor {

@@ -58,7 +58,7 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   tracker_app::PipelineOptions popt;
   popt.reorder_window_s = 0.5;
   tracker_app::TrackerPipeline pipe(site, popt);
-  const auto poses = tracker_app::sensorPoses(site);
+  const auto poses = site::sensorPoses(site);
   analytics::TrackSetBuilder builder;
   pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {
     for (const auto& t : *ev.tracks) {
@@ -168,7 +168,7 @@ struct Renderer::Impl {
 
   Impl(const site::Site& s, const Recording* r, const plot::Bounds& b, const ViewOptions& o)
       : site(s), rec(r), opt(o), bounds(b) {
-    poses = tracker_app::sensorPoses(site);
+    poses = site::sensorPoses(site);
     const int panel_w = std::max(240, opt.width_px / 4);
     panel = cv::Rect(opt.width_px - panel_w, 0, panel_w, opt.height_px);
     map_area = cv::Rect(56, 30, opt.width_px - panel_w - 56 - 16, opt.height_px - 30 - 62);
@@ -371,7 +371,7 @@ cv::Scalar Renderer::staleColor() { return kGrey; }
 Renderer::Renderer(const site::Site& site, const Recording& rec, const ViewOptions& options) {
   std::vector<const sensors::Scan*> scans;
   std::vector<geometry::Pose2> poses;
-  const auto site_poses = tracker_app::sensorPoses(site);
+  const auto site_poses = site::sensorPoses(site);
   // The returns of the first seconds widen the view.
   for (std::size_t k = 0; k < rec.scans.size(); ++k) {
     if (nsToSeconds(rec.scans[k].stamp_ns) > rec.t_begin_s + 3.0) break;

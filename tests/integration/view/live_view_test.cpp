@@ -322,7 +322,7 @@ struct ColourCount {
 /// colour tells nothing and the return is not counted.
 ColourCount sensorColours(const Scene& s, const cv::Mat& img, const cv::Mat& empty, Renderer& ren, std::size_t k,
                           double t_s, const cv::Scalar& expect, const std::vector<Eigen::Vector2d>& people) {
-  const auto poses = tracker_app::sensorPoses(s.site);
+  const auto poses = site::sensorPoses(s.site);
   std::vector<const sensors::Scan*> newest(s.site.sensors.size(), nullptr);
   for (const auto& [i, scan] : s.scans)
     if (nsToSeconds(scan.stamp_ns) <= t_s + 0.05) newest[static_cast<std::size_t>(i)] = &scan;
@@ -631,7 +631,7 @@ TEST(LiveViewTest, DetectionsAndZoneCountsFromLcmAreDrawn) {
   Renderer ren(s.site, bounds(), o);
   const cv::Mat empty = emptyFrame(ren);
   // The detection, in the site frame, as a moving point (yellow).
-  const Eigen::Vector2d p = tracker_app::sensorPoses(s.site)[1] * so.detection;
+  const Eigen::Vector2d p = site::sensorPoses(s.site)[1] * so.detection;
   const cv::Scalar yellow(0, 220, 255);
   EXPECT_GT(colorNear(last, ren.toPixel(p), yellow, 3, 40), 3) << "no moving point at the detection";
   EXPECT_EQ(colorNear(empty, ren.toPixel(p), yellow, 3, 40), 0);
