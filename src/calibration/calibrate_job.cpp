@@ -226,6 +226,7 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   for (const auto& m : models) envs.push_back(&m->env);
   const FusedMapFiles mf = writeFusedMap(envs, r.T_site_sensor, map_dir.string());
   job.map_yaml = mf.yaml;
+  fs::create_directories(map_dir);
   for (std::size_t i = 0; i < ordered.size(); ++i) {
     // The per-beam background the tracker learns online, learnt here over the
     // calibration recording: the reference a bump is detected against.
@@ -239,7 +240,6 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
     }
     if (bg.beams() == 0) continue;
     const std::string p = (map_dir / ("background_" + site.sensors[i].name + ".yaml")).string();
-    fs::create_directories(map_dir);
     bg.save(p);
     job.background_files.push_back(p);
   }
