@@ -6,6 +6,9 @@
 # truth; the tracks CSV, the summary and a picture stay in OUT_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The apps this script runs (./laflector demo builds only these): keep in step with the calls below.
+apps="laflector-sim laflector-calibrate laflector-tracker laflector-eval laflector-view laflector-report"
+if [ "${1:-}" = "--apps" ]; then echo "$apps"; exit 0; fi
 out="${1:-demo_out}"
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
@@ -35,10 +38,8 @@ echo "demo: outputs in $out: calibrated/ (site.yaml, map, site_overlay.png, repo
 # Views and reports: the same simulated lab, tracked by the viewer on the fly
 # (true poses), drawn to a video and PNG snapshots, and the analytics report of
 # those tracks (open $out/report/index.html).
-if [ -x build/bin/laflector-sim ] && [ -x build/bin/laflector-view ] && [ -x build/bin/laflector-report ]; then
-  sim="$out/sim"
-  build/bin/laflector-view --site "$sim/site.yaml" --input "$sim/scans.lcmlog" --render "$out/view/multi.mp4" \
-    --snapshots "$out/view" --snapshot-every 10 --save-tracks "$out/view/tracks.csv"
-  build/bin/laflector-report --site "$sim/site.yaml" --tracks "$out/view/tracks.csv" --out "$out/report"
-  echo "demo: video $out/view/multi.mp4, pictures $out/view/snapshot_*.png, report $out/report/index.html"
-fi
+sim="$out/sim"
+"$bin/laflector-view" --site "$sim/site.yaml" --input "$sim/scans.lcmlog" --render "$out/view/multi.mp4" \
+  --snapshots "$out/view" --snapshot-every 10 --save-tracks "$out/view/tracks.csv"
+"$bin/laflector-report" --site "$sim/site.yaml" --tracks "$out/view/tracks.csv" --out "$out/report"
+echo "demo: video $out/view/multi.mp4, pictures $out/view/snapshot_*.png, report $out/report/index.html"
