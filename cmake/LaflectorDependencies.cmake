@@ -11,6 +11,11 @@ find_package(SQLite3 REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(CURL 7.80 REQUIRED)  # InfluxDB sink's HTTP client
+
+# libmosquitto (MQTT out of laflector-report) ships a pkg-config file only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 
 find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.live_duration_s, "live: stop after this many seconds (0 = until Ctrl-C)");
   app.add_option("--max-messages", o.live_max_messages, "live: stop after this many TRACKS messages (0 = no limit)");
   app.add_option("--influx", o.influx_url, "live: also write tracks and counts to InfluxDB (http://host:port/db)");
+  app.add_option("--mqtt", o.mqtt_url, "live: also publish tracks, zones and status as JSON (mqtt://host:port/prefix)");
   CLI11_PARSE(app, argc, argv);
   try {
     return laflector::report::runReportApp(o);

@@ -1,4 +1,4 @@
-# InfluxDB 1.x sink: line protocol over a small POSIX-socket HTTP client.
+# InfluxDB 1.x sink: line protocol POSTed over libcurl.
 laflector_add_library(influx
   SOURCES http_client.cpp influx_sink.cpp
-  DEPS laflector::analytics laflector::common Threads::Threads)
+  DEPS laflector::analytics laflector::common Threads::Threads CURL::libcurl)

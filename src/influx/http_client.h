@@ -1,8 +1,7 @@
 #pragma once
-/// @file A minimal blocking HTTP/1.1 client on POSIX sockets: one request
-/// per connection (Connection: close), Content-Length or chunked replies,
-/// a timeout on connect and on every read/write. Enough for InfluxDB's
-/// /write, /query and /ping on a trusted network; no TLS.
+/// @file A small blocking HTTP client over libcurl (Debian libcurl4-openssl-dev):
+/// one request per call, a timeout on connect and on the whole request.
+/// Enough for InfluxDB's /write, /query and /ping.
 
 #include <string>
 
@@ -21,7 +20,7 @@ HttpResponse httpRequest(const std::string& host, int port, const std::string& m
                          const std::string& body = "", int timeout_ms = 2000,
                          const std::string& content_type = "text/plain; charset=utf-8");
 
-/// Percent-encodes a query-string value (RFC 3986 unreserved kept).
+/// Percent-encodes a query-string value (RFC 3986 unreserved kept; curl_easy_escape).
 std::string urlEncode(const std::string& s);
 
 }  // namespace laflector::influx

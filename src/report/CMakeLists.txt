@@ -1,4 +1,5 @@
-# laflector-report's job (charts, HTML page, files) and the live ZONE_COUNTS publisher.
+# laflector-report's job (charts, HTML page, files), the live ZONE_COUNTS publisher and MQTT out.
 laflector_add_library(report
-  SOURCES charts.cpp report.cpp live.cpp report_app.cpp
-  DEPS laflector::analytics laflector::influx laflector::plot laflector::lcm_types opencv_imgcodecs)
+  SOURCES charts.cpp report.cpp live.cpp mqtt_out.cpp report_app.cpp
+  DEPS laflector::analytics laflector::influx laflector::mqtt laflector::plot laflector::lcm_types opencv_imgcodecs
+       nlohmann_json::nlohmann_json)

@@ -4,7 +4,9 @@
 ///   live:    --site SITE --lcm-url URL [--duration S] [--max-messages N] [--out DIR]
 ///            (TRACKS in, ZONE_COUNTS out; with --out a report of the run is
 ///            written when it ends; --influx http://host:port/db also writes
-///            tracks and counts to InfluxDB, see influx/influx_sink.h)
+///            tracks and counts to InfluxDB, see influx/influx_sink.h;
+///            --mqtt mqtt://host:port/prefix publishes them as JSON, see
+///            report/mqtt_out.h)
 
 #include <cstdint>
 #include <string>
@@ -22,6 +24,8 @@ struct ReportAppOptions {
   int64_t live_max_messages = 0;  ///< 0 = no limit
   std::string influx_url;         ///< live: also write tracks and counts to http://host:port/db
   double influx_flush_s = 10.0;   ///< live: at the end, wait this long for the database
+  std::string mqtt_url;           ///< live: also publish JSON to mqtt://host:port/prefix (report/mqtt_out.h)
+  double mqtt_flush_s = 10.0;     ///< live: at the end, wait this long for the broker
 };
 
 /// Runs the job; returns the process exit code. Throws laflector::Error on
