@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.add_option("--site", o.site_path, "site file (sensors, topics; poses may be absent)")->required();
   app.add_option("--input", o.input_path, "recording (ROS 1/2 bag, rawlog, LCM log)")->required();
   app.add_option("--out", o.out_path, "calibrated site file to write")->required();
+  app.add_option("--topic", o.topics, "read only these scan topics (a one-sensor site takes the one given)");
   app.add_option("--map-dir", o.map_dir, "fused map folder (default: the output's folder)");
   app.add_option("--overlay", o.overlay_png, "overlay PNG (default: <out>_overlay.png)");
   app.add_option("--report-json", o.report_json, "quality report as JSON");

@@ -6,17 +6,19 @@
 
 int main(int argc, char** argv) {
   std::string site, input, out, options;
+  std::vector<std::string> topics;
   bool quiet = false;
   CLI::App app{"Learn every sensor's background from a recording, build the site's static map, draw the moving points"};
   app.add_option("--site", site, "site file (sensors, poses)")->required();
   app.add_option("--input", input, "recording (ROS 1/2 bag, rawlog, LCM log)")->required();
   app.add_option("--out", out, "output folder (map.gridmap.gz, map.png, map.yaml, background_<sensor>.yaml, moving_points.png)")
       ->required();
+  app.add_option("--topic", topics, "read only these scan topics (a one-sensor site takes the one given)");
   app.add_option("--options", options, "detector options YAML (background, cluster, heuristic)");
   app.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
   try {
-    laflector::maptool::runMapApp(site, input, out, options, quiet);
+    laflector::maptool::runMapApp(site, input, out, options, quiet, topics);
   } catch (const std::exception& e) {
     std::cerr << "laflector-map: " << e.what() << "\n";
     return 1;

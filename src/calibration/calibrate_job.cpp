@@ -19,6 +19,7 @@
 #include "common/time.h"
 #include "mapping/background_model.h"
 #include "sensors/scan_source.h"
+#include "sensors/site_resolver.h"
 
 namespace laflector::calibration {
 namespace fs = std::filesystem;
@@ -123,17 +124,19 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   job.site = site::loadSite(o.site_path);
   site::Site& site = job.site;
 
-  // Read every scan of the site's sensors (by topic, channel or name).
+  // Read every scan of the site's sensors (the rule every app shares: sensors/site_resolver.h).
   sensors::SourceOptions so;
   so.quiet = true;
+  so.topics = o.topics;
   auto src = sensors::openRecording(o.input_path, so);
+  sensors::SiteResolver resolver(site, *src, o.topics);
+  if (!resolver.note().empty()) out << "laflector-calibrate: " << resolver.note() << "\n";
   std::map<std::string, SensorRecording> recs;
   sensors::Scan scan;
   int64_t first_ns = -1;
   while (src->next(scan)) {
-    const site::SensorConfig* s = site.findByTopic(scan.topic);
-    if (!s) s = site.findByChannel(scan.topic);
-    if (!s) s = site.findByName(scan.sensor);
+    const int k = resolver.sensorFor(scan);
+    const site::SensorConfig* s = k >= 0 ? &site.sensors[static_cast<std::size_t>(k)] : nullptr;
     if (!s) {
       ++job.scans_ignored;
       continue;
@@ -153,10 +156,8 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   for (const auto& s : site.sensors) {
     auto it = recs.find(s.name);
     if (it == recs.end() || it->second.scans.empty()) {
-      std::string topics;
-      for (const auto& t : src->topics()) topics += (topics.empty() ? "" : ", ") + t.topic;
       throw InputError(o.input_path + ": no scans for sensor '" + s.name + "' (topic '" + s.topic + "', channel '" +
-                       s.channel + "'); scan topics in the recording: " + (topics.empty() ? "none" : topics));
+                       s.channel + "'); scan topics in the recording: " + resolver.describeTopics());
     }
     ordered.push_back(std::move(it->second));
   }

@@ -17,6 +17,7 @@ namespace laflector::calibration {
 struct CalibrateJobOptions {
   std::string site_path;     ///< --site: sensors (names, topics); poses may be absent
   std::string input_path;    ///< --input: any recording sensors::openRecording() reads
+  std::vector<std::string> topics;  ///< --topic: read only these scan topics (empty = all)
   std::string out_path;      ///< --out: calibrated site file
   std::string map_dir;       ///< --map-dir: fused map folder (default: the output's folder)
   std::string overlay_png;   ///< --overlay: default <out folder>/<out stem>_overlay.png

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "common/time.h"
 #include "sensors/lcm_scan_codec.h"
 #include "sensors/scan_source.h"
+#include "sensors/site_resolver.h"
 #include "site/site.h"
 
 namespace laflector::importer {
@@ -94,6 +96,12 @@ ImportSummary runImport(const ImportOptions& options) {
   so.topics = options.topics;
   so.quiet = options.quiet;
   std::unique_ptr<sensors::ScanSource> src = sensors::openRecording(options.input, so);
+  // With a site: the rule every app shares (sensors/site_resolver.h).
+  std::optional<sensors::SiteResolver> resolver;
+  if (site) {
+    resolver.emplace(*site, *src, options.topics);
+    if (!resolver->note().empty() && !options.quiet) std::cerr << "laflector-import: " << resolver->note() << "\n";
+  }
 
   ImportSummary sum;
   sum.input = options.input;
@@ -119,9 +127,8 @@ ImportSummary runImport(const ImportOptions& options) {
       s.sensor = scan.sensor;
       s.channel = "SCAN_" + scan.sensor;
       if (site) {
-        const site::SensorConfig* cfg = site->findByTopic(scan.topic);
-        if (!cfg) cfg = site->findByChannel(scan.topic);
-        if (!cfg) cfg = site->findByName(scan.sensor);
+        const int k = resolver->sensorFor(scan);
+        const site::SensorConfig* cfg = k >= 0 ? &site->sensors[static_cast<std::size_t>(k)] : nullptr;
         if (!cfg) {
           ++sum.unmapped_topics[scan.topic];
           skips.skip(kSkipNotInSite, "topic " + scan.topic + " is not in site file " + options.site_path +

@@ -8,14 +8,16 @@
 namespace laflector::maptool {
 
 void runMapApp(const std::string& site_path, const std::string& input, const std::string& out_dir,
-               const std::string& options_path, bool quiet) {
+               const std::string& options_path, bool quiet, const std::vector<std::string>& topics) {
   const site::Site site = site::loadSite(site_path);
   MapJobOptions o;
   o.out_dir = out_dir;
   o.quiet = quiet;
+  o.topics = topics;
   if (!options_path.empty()) o.detector = detection::DetectorOptions::fromYaml(options_path);
   sensors::SourceOptions so;
   so.quiet = quiet;
+  so.topics = topics;
   const MapJobResult r = runMapJob(site, [&] { return sensors::openRecording(input, so); }, o);
   for (const auto& s : r.sensors) {
     std::cout << s.name << ": " << s.scans << " scans, " << s.beams << " beams, background learnt on "

@@ -7,38 +7,16 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/skip_counter.h"
+#include "sensors/site_resolver.h"
 
 namespace laflector::maptool {
 
-namespace {
-
-/// Assigns scans to the site's sensors by topic, then by sensor name, then
-/// through an alias (a single-sensor site fed a recording of another topic).
-class SensorMatcher {
- public:
-  explicit SensorMatcher(const site::Site& site, std::string alias_topic = "")
-      : site_(site), alias_(std::move(alias_topic)) {}
-  int operator()(const sensors::Scan& scan) const {
-    if (const site::SensorConfig* s = site_.findByTopic(scan.topic)) return index(s);
-    if (const site::SensorConfig* s = site_.findByName(scan.sensor)) return index(s);
-    if (!alias_.empty() && scan.topic == alias_) return 0;
-    return -1;
-  }
-
- private:
-  int index(const site::SensorConfig* s) const { return static_cast<int>(s - site_.sensors.data()); }
-  const site::Site& site_;
-  std::string alias_;
-};
-
-}  // namespace
 
 MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const MapJobOptions& options) {
   if (site.sensors.empty()) throw ConfigError(site.source_path + ": the site has no sensors");
   const std::size_t n = site.sensors.size();
   MapJobResult res;
   res.sensors.resize(n);
-  std::string alias_topic;
   std::vector<mapping::BackgroundModel> models;
   for (std::size_t i = 0; i < n; ++i) {
     models.emplace_back(options.detector.background);
@@ -47,25 +25,20 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
   }
 
   // Pass 1: learn the background of every sensor over the whole recording.
-  // A single-sensor site whose topic is not in the recording takes the
-  // recording's only scan topic (found on a first try, then learnt again).
+  // Scans go to sensors by the rule every app shares (sensors/site_resolver.h:
+  // a single-sensor site takes the recording's scan topic whatever it is called).
   SkipCounter skips("laflector-map");
-  skips.setQuiet(true);
-  std::string alias;
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const SensorMatcher match(site, alias);
-    std::map<std::string, int64_t> unmatched;
-    skips = SkipCounter("laflector-map");
-    skips.setQuiet(options.quiet || attempt == 0);
-    for (auto& m : models) m = mapping::BackgroundModel(options.detector.background);
-    for (auto& s : res.sensors) s.scans = 0;
+  skips.setQuiet(options.quiet);
+  std::unique_ptr<sensors::SiteResolver> resolver;
+  {
     auto source = open();
+    resolver = std::make_unique<sensors::SiteResolver>(site, *source, options.topics);
+    if (!resolver->note().empty() && !options.quiet) std::cerr << "laflector-map: " << resolver->note() << "\n";
     sensors::Scan scan;
     Progress progress("learning background", 100, !options.quiet);
     while (source->next(scan)) {
-      const int k = match(scan);
+      const int k = resolver->sensorFor(scan);
       if (k < 0) {
-        ++unmatched[scan.topic];
         skips.skip("topic not in the site", scan.topic);
         continue;
       }
@@ -81,13 +54,7 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
       if (source->progress() >= 0) progress.update(static_cast<int64_t>(100 * source->progress()));
     }
     progress.finish();
-    if (n == 1 && res.sensors[0].scans == 0 && unmatched.size() == 1 && alias.empty()) {
-      alias = unmatched.begin()->first;
-      continue;
-    }
-    break;
   }
-  alias_topic = alias;
   res.scans_skipped = skips.total();
 
   // The static map from every placed sensor's background.
@@ -109,11 +76,10 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
       if (res.sensors[i].in_map && !map->empty()) pipes.back().setStaticMap(map, site.sensors[i].poseOrIdentity());
     }
     auto source = open();
-    const SensorMatcher match(site, alias_topic);
     sensors::Scan scan;
     Progress progress("extracting moving points", 100, !options.quiet);
     while (source->next(scan)) {
-      const int k = match(scan);
+      const int k = resolver->sensorFor(scan);
       if (k < 0) continue;
       auto& pipe = pipes[static_cast<std::size_t>(k)];
       if (pipe.background() && pipe.background()->beams() != scan.size()) continue;

@@ -25,6 +25,7 @@ struct MapJobOptions {
   mapping::StaticMapOptions map;
   int picture_max_px = 1200;             ///< longer side of moving_points.png
   bool quiet = false;
+  std::vector<std::string> topics;       ///< --topic: the scan topics read (sensors::SiteResolver's `selected`)
 };
 
 struct MovingPoint {
@@ -67,7 +68,7 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
 /// opens the recording with sensors::openRecording, runs the job and prints a
 /// summary to stdout.
 void runMapApp(const std::string& site_path, const std::string& input, const std::string& out_dir,
-               const std::string& options_path, bool quiet);
+               const std::string& options_path, bool quiet, const std::vector<std::string>& topics = {});
 
 /// Renders moving_points.png: the map, the sensors and the moving points
 /// coloured by time (a colour bar gives the seconds).

@@ -3,6 +3,7 @@
 #include <csignal>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <lcm/lcm-cpp.hpp>
@@ -90,7 +91,7 @@ int runReportApp(const ReportAppOptions& o) {
   if (o.out_dir.empty()) throw ConfigError("--out DIR is required with --tracks");
   SkipCounter skips(o.tracks_path);
   const analytics::TrackSet tracks = analytics::loadTracksCsv(o.tracks_path, &skips);
-  ro.tracks_label = o.tracks_path;
+  ro.tracks_label = std::filesystem::path(o.tracks_path).filename().string();  // a file name, never a machine's folder
   const auto out = writeReport(site, tracks, o.out_dir, ro);
   if (skips.total() > 0) std::fprintf(stderr, "laflector-report: skipped rows: %s\n", skips.summary().c_str());
   std::printf("unique visitors %d, max concurrent %d, report in %s/index.html\n", out.result.unique_visitors,

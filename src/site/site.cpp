@@ -1,9 +1,11 @@
 #include "site/site.h"
 
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -19,13 +21,22 @@ std::string stripSlash(const std::string& t) {
   return t.substr(b);
 }
 
+/// A finite number (yaml-cpp reads `.nan`, `.inf` as doubles: a pose of NaN would give no tracks).
+double finite(double v, const std::string& where, const std::string& key) {
+  if (!std::isfinite(v)) throw ConfigError(where + ": key '" + key + "' must be a finite number, not " + std::to_string(v));
+  return v;
+}
+
 Eigen::Vector2d readPoint(const YAML::Node& n, const std::string& where) {
-  if (!n.IsSequence() || n.size() != 2) throw ConfigError(where + ": expected a point [x, y]");
+  if (!n || !n.IsSequence() || n.size() != 2) throw ConfigError(where + ": expected a point [x, y]");
+  Eigen::Vector2d p;
   try {
-    return {n[0].as<double>(), n[1].as<double>()};
+    p = {n[0].as<double>(), n[1].as<double>()};
   } catch (const YAML::Exception&) {
     throw ConfigError(where + ": point coordinates must be numbers");
   }
+  if (!p.allFinite()) throw ConfigError(where + ": point coordinates must be finite numbers");
+  return p;
 }
 
 SensorConfig readSensor(StrictMap m) {
@@ -37,11 +48,13 @@ SensorConfig readSensor(StrictMap m) {
   s.topic = m.get<std::string>("topic", "/" + s.name + "/scan");
   s.channel = m.get<std::string>("channel", "SCAN_" + s.name);
   if (auto p = m.map("pose")) {
-    const double x = p->get<double>("x");
-    const double y = p->get<double>("y");
+    const double x = finite(p->get<double>("x"), p->where(), "x");
+    const double y = finite(p->get<double>("y"), p->where(), "y");
     std::optional<double> yaw_deg = p->optional<double>("yaw_deg");
     std::optional<double> yaw_rad = p->optional<double>("yaw");
     if (yaw_deg && yaw_rad) throw ConfigError(p->where() + ": give yaw_deg or yaw, not both");
+    if (yaw_deg) finite(*yaw_deg, p->where(), "yaw_deg");
+    if (yaw_rad) finite(*yaw_rad, p->where(), "yaw");
     const double yaw = yaw_deg ? geometry::degToRad(*yaw_deg) : yaw_rad.value_or(0.0);
     p->finish();
     s.pose = geometry::Pose2(x, y, yaw);
@@ -54,7 +67,10 @@ SensorConfig readSensor(StrictMap m) {
   } else {
     throw ConfigError(m.where() + ": mount must be 'leg' or 'torso', not '" + mount + "'");
   }
-  s.mount_height_m = m.get<double>("mount_height_m", 0.0);
+  s.mount_height_m = finite(m.get<double>("mount_height_m", 0.0), m.where(), "mount_height_m");
+  if (s.mount_height_m < 0) throw ConfigError(m.where() + ": key 'mount_height_m' must not be negative");
+  if (s.topic.empty()) throw ConfigError(m.where() + ": key 'topic' must not be empty");
+  if (s.channel.empty()) throw ConfigError(m.where() + ": key 'channel' must not be empty");
   s.driver_ini = m.get<std::string>("driver_ini", "");
   s.driver_section = m.get<std::string>("driver_section", "");
   m.finish();
@@ -89,10 +105,27 @@ Site parseNode(const YAML::Node& root, const std::string& where) {
   }
   m.finish();
 
-  std::set<std::string> names, channels;
-  for (const auto& s : site.sensors) {
-    if (!names.insert(s.name).second) throw ConfigError(where + ": sensor name '" + s.name + "' is used twice");
-    if (!channels.insert(s.channel).second) throw ConfigError(where + ": channel '" + s.channel + "' is used twice");
+  // Unique keys: two sensors on one topic or channel would silently share (or steal) scans.
+  auto unique = [&](const std::string& list, const std::string& key, auto value_of, std::size_t n) {
+    std::map<std::string, std::size_t> first;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string v = value_of(i);
+      auto [it, fresh] = first.emplace(v, i);
+      if (!fresh) {
+        throw ConfigError(where + ": " + list + "[" + std::to_string(i) + "]: key '" + key + "' ('" + v +
+                          "') is used twice (also " + list + "[" + std::to_string(it->second) + "])");
+      }
+    }
+  };
+  const auto& ss = site.sensors;
+  unique("sensors", "name", [&](std::size_t i) { return ss[i].name; }, ss.size());
+  unique("sensors", "topic", [&](std::size_t i) { return stripSlash(ss[i].topic); }, ss.size());
+  unique("sensors", "channel", [&](std::size_t i) { return ss[i].channel; }, ss.size());
+  unique("zones", "name", [&](std::size_t i) { return site.zones[i].name; }, site.zones.size());
+  unique("lines", "name", [&](std::size_t i) { return site.lines[i].name; }, site.lines.size());
+  for (std::size_t i = 0; i < site.lines.size(); ++i) {
+    if (site.lines[i].a == site.lines[i].b)
+      throw ConfigError(where + ": lines[" + std::to_string(i) + "]: 'a' and 'b' are the same point");
   }
   return site;
 }

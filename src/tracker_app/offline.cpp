@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/time.h"
+#include "sensors/site_resolver.h"
 #include "tracker_app/bump_guard.h"
 #include "tracker_app/recalibrated_site.h"
 #include "tracker_app/track_output.h"
@@ -130,33 +131,12 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     onBumpEvent(pipe, e, o.recalibrated_out, o.quiet);
   };
 
-  // Single-sensor site: every scan of the recording's one scan topic feeds
-  // it, whatever the topic is called (outside tools write minimal site
-  // files). With several scan topics, a matching one wins; else the topic
-  // with the most messages (or the first seen) is used and named on stderr.
+  // Scans to sensors: the rule every app shares (sensors/site_resolver.h; a
+  // one-sensor site takes the recording's scan topic whatever it is called).
   std::unique_ptr<sensors::ScanSource> source = open();
-  std::string single_topic;
-  if (site.sensors.size() == 1) {
-    const auto topics = source->topics();
-    for (const auto& t : topics)
-      if (site.findByTopic(t.topic)) single_topic = t.topic;
-    if (single_topic.empty() && !topics.empty()) {
-      const auto best = std::max_element(topics.begin(), topics.end(),
-                                         [](const auto& a, const auto& b) { return a.messages < b.messages; });
-      single_topic = best->topic;
-      if (topics.size() > 1 && !o.quiet)
-        std::cerr << "laflector-tracker: sensor '" << site.sensors[0].name << "' takes topic " << single_topic
-                  << " (of " << topics.size() << " scan topics)\n";
-    }
-  }
-  auto sensorOf = [&](const sensors::Scan& scan) {
-    int s = pipe.sensorFor(scan);
-    if (site.sensors.size() == 1 && s < 0) {
-      if (single_topic.empty()) single_topic = scan.topic;
-      if (scan.topic == single_topic) s = 0;
-    }
-    return s;
-  };
+  sensors::SiteResolver resolver(site, *source, o.topics);
+  if (!resolver.note().empty() && !o.quiet) std::cerr << "laflector-tracker: " << resolver.note() << "\n";
+  auto sensorOf = [&](const sensors::Scan& scan) { return resolver.sensorFor(scan); };
   sensors::Scan scan;
   // Warm-up pass: backgrounds from the start of the recording.
   if (o.warmup_s > 0.0 && popt.detector.use_background) {

@@ -18,6 +18,7 @@ namespace laflector::tracker_app {
 struct OfflineOptions {
   std::string site_path;          ///< --site
   std::string input;              ///< --input (ROS 1 bag, ROS 2 bag folder, rawlog, LCM log)
+  std::vector<std::string> topics;  ///< --topic: read only these scan topics (empty = all)
   std::string tracks_csv;         ///< --tracks-csv (required)
   std::string summary_json;       ///< --summary-json (optional)
   std::string tracks_lcmlog;      ///< --tracks-lcmlog (optional)

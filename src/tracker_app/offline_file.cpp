@@ -13,6 +13,7 @@ OfflineResult runOfflineFile(const OfflineOptions& o) {
   const site::Site site = site::loadSite(o.site_path);
   sensors::SourceOptions so;
   so.clock = o.header_clock ? sensors::Clock::kHeaderStamp : sensors::Clock::kRecordTime;
+  so.topics = o.topics;
   so.quiet = o.quiet;
   return runOffline(site, [&] { return sensors::openRecording(o.input, so); }, o);
 }

@@ -15,6 +15,7 @@ void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
   OfflineOptions& o = a.offline;
   app.add_option("--site", o.site_path, "site file (sensors, poses)")->required();
   app.add_option("--input", o.input, "recording: ROS 1 bag, ROS 2 bag folder, MRPT rawlog or LCM log");
+  app.add_option("--topic", o.topics, "read only these scan topics (a one-sensor site takes the one given)");
   app.add_option("--tracks-csv", o.tracks_csv, "output CSV t,track_id,x,y,vx,vy,...");
   app.add_option("--summary-json", o.summary_json, "output summary JSON");
   app.add_option("--tracks-lcmlog", o.tracks_lcmlog, "output LCM log of TRACKS (tracks_t)");

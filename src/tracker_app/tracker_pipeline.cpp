@@ -6,6 +6,7 @@
 #include "common/time.h"
 #include "fusion/reorder_buffer.h"
 #include "fusion/site_frame.h"
+#include "sensors/site_resolver.h"
 #include "tracker_app/bump_guard.h"
 
 namespace laflector::tracker_app {
@@ -47,14 +48,7 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
 TrackerPipeline::~TrackerPipeline() = default;
 
 int TrackerPipeline::sensorFor(const sensors::Scan& scan) const {
-  auto index = [&](const site::SensorConfig* s) { return static_cast<int>(s - site_.sensors.data()); };
-  if (!scan.topic.empty())
-    if (const auto* s = site_.findByTopic(scan.topic)) return index(s);
-  if (!scan.sensor.empty())
-    if (const auto* s = site_.findByName(scan.sensor)) return index(s);
-  if (!scan.topic.empty())
-    if (const auto* s = site_.findByChannel(scan.topic)) return index(s);
-  return -1;
+  return sensors::matchSiteSensor(site_, scan.topic, scan.sensor);
 }
 
 const detection::DetectionPipeline* TrackerPipeline::detector(int sensor) const {

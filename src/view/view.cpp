@@ -12,6 +12,7 @@
 #include "common/progress.h"
 #include "common/time.h"
 #include "sensors/scan_source.h"
+#include "sensors/site_resolver.h"
 #include "tracker_app/tracker_pipeline.h"
 
 namespace laflector::view {
@@ -54,7 +55,9 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   Recording rec;
   sensors::SourceOptions so;
   so.quiet = true;
+  so.topics = o.topics;
   auto source = sensors::openRecording(path, so);
+  sensors::SiteResolver resolver(site, *source, o.topics);  // the rule every app shares
   tracker_app::PipelineOptions popt;
   popt.reorder_window_s = 0.5;
   tracker_app::TrackerPipeline pipe(site, popt);
@@ -74,7 +77,7 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   Progress progress("reading " + std::filesystem::path(path).filename().string(), 1000, o.progress);
   sensors::Scan scan;
   while (source->next(scan)) {
-    const int k = pipe.sensorFor(scan);
+    const int k = resolver.sensorFor(scan);
     rec.sensor.push_back(k);
     std::vector<Eigen::Vector2d> moving;
     if (k >= 0) {
@@ -101,7 +104,7 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   for (int s : rec.sensor) known |= s >= 0;
   if (!known) {
     throw InputError(path + ": no scan topic of the recording matches a sensor of " + site.source_path +
-                     " (topic '" + rec.scans.front().topic + "')");
+                     " (scan topics: " + resolver.describeTopics() + ")");
   }
   rec.t_begin_s = nsToSeconds(rec.scans.front().stamp_ns);
   rec.t_end_s = nsToSeconds(rec.scans.back().stamp_ns);

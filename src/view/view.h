@@ -40,6 +40,7 @@ struct ViewOptions {
   double max_gap_s = 2.0;       ///< tracks CSV: interpolate across gaps up to this [s]
   double hold_s = 0.3;          ///< a track is drawn this long after its last sample [s]
   bool progress = true;         ///< progress bar on stderr
+  std::vector<std::string> topics;  ///< --topic: read only these scan topics (empty = all)
 };
 
 /// The recording in memory, with what was derived from it.

@@ -5,6 +5,7 @@ namespace laflector::view {
 void addViewFlags(CLI::App& app, RenderJob& j) {
   app.add_option("--site", j.site_path, "site file")->required();
   app.add_option("--input", j.input, "recording (ROS 1/2 bag, rawlog, LCM log)");
+  app.add_option("--topic", j.view.topics, "read only these scan topics (a one-sensor site takes the one given)");
   app.add_flag("--live", j.live, "live: SCAN_/DETECTIONS_/STATUS_<sensor>, TRACKS, ZONE_COUNTS from LCM");
   app.add_option("--lcm-url", j.lcm_url, "live: LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--live-tracker", j.live_tracker,

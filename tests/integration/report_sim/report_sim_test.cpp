@@ -98,6 +98,12 @@ void checkScenario(const std::string& name, int run) {
                           "/sim/gt_tracks.csv --out " + dir + "/rep");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(testing::readFile(dir + "/rep/summary.json"));
+  // The page and the summary name the input by its file name, never by a folder of this machine.
+  EXPECT_EQ(j["tracks"].get<std::string>(), "gt_tracks.csv");
+  const std::string page = testing::readFile(dir + "/rep/index.html");
+  EXPECT_NE(page.find("gt_tracks.csv"), std::string::npos);
+  EXPECT_EQ(page.find(dir), std::string::npos) << "the page shows the folder " << dir;
+  EXPECT_EQ(testing::readFile(dir + "/rep/summary.json").find(dir), std::string::npos);
 
   const sim::Scenario sc = sim::makeScenario(name, run);
   const site::Site site = sim::makeSite(sc);

@@ -85,3 +85,78 @@ TEST(SiteTest, SensorNameFromTopic) {
 
 }  // namespace
 }  // namespace laflector::site
+
+namespace laflector::site {
+namespace {
+
+/// The ConfigError of parsing `yaml` as "bad_site.yaml", or "" when it parses.
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseSite(yaml, "bad_site.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SiteValidation, NonFinitePosesAreErrorsNamingKeyAndFile) {
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"sensors:\n  - name: a\n    pose: {x: .nan, y: 0}\n", "'x'"},
+           {"sensors:\n  - name: a\n    pose: {x: 0, y: .inf}\n", "'y'"},
+           {"sensors:\n  - name: a\n    pose: {x: 0, y: 0, yaw_deg: -.inf}\n", "'yaw_deg'"},
+           {"sensors:\n  - name: a\n    pose: {x: 0, y: 0, yaw: .NaN}\n", "'yaw'"},
+           {"sensors:\n  - name: a\n    mount_height_m: .nan\n", "'mount_height_m'"},
+       }) {
+    const std::string w = errorOf(yaml);
+    EXPECT_NE(w.find("bad_site.yaml"), std::string::npos) << yaml << " -> " << w;
+    EXPECT_NE(w.find(key), std::string::npos) << yaml << " -> " << w;
+    EXPECT_NE(w.find("finite"), std::string::npos) << yaml << " -> " << w;
+  }
+  EXPECT_NE(errorOf("sensors:\n  - name: a\nzones:\n  - {name: z, polygon: [[0, 0], [1, .nan], [1, 1]]}\n").find("finite"),
+            std::string::npos);
+  EXPECT_NE(errorOf("sensors:\n  - name: a\nlines:\n  - {name: l, a: [.inf, 0], b: [1, 1]}\n").find("finite"),
+            std::string::npos);
+  EXPECT_NE(errorOf("sensors:\n  - name: a\n    mount_height_m: -0.2\n").find("'mount_height_m'"), std::string::npos);
+  EXPECT_EQ(errorOf("sensors:\n  - name: a\n    pose: {x: 1e300, y: -2, yaw_deg: 720}\n"), "");  // finite is fine
+}
+
+TEST(SiteValidation, DuplicatesAreErrorsNamingBothEntries) {
+  const std::string topic = errorOf("sensors:\n  - {name: a, topic: /scan}\n  - {name: b, topic: scan}\n");
+  EXPECT_NE(topic.find("bad_site.yaml: sensors[1]: key 'topic' ('scan') is used twice (also sensors[0])"),
+            std::string::npos)
+      << topic;
+  const std::string name = errorOf("sensors:\n  - name: a\n  - name: a\n");
+  EXPECT_NE(name.find("sensors[1]: key 'name' ('a') is used twice (also sensors[0])"), std::string::npos) << name;
+  const std::string channel = errorOf("sensors:\n  - {name: a, channel: SCAN_x}\n  - {name: b, channel: SCAN_x}\n");
+  EXPECT_NE(channel.find("key 'channel' ('SCAN_x')"), std::string::npos) << channel;
+  const std::string zone = errorOf(
+      "sensors:\n  - name: a\nzones:\n  - {name: z, polygon: [[0, 0], [1, 0], [1, 1]]}\n"
+      "  - {name: z, polygon: [[0, 0], [2, 0], [2, 2]]}\n");
+  EXPECT_NE(zone.find("zones[1]: key 'name' ('z')"), std::string::npos) << zone;
+  const std::string line =
+      errorOf("sensors:\n  - name: a\nlines:\n  - {name: l, a: [0, 0], b: [1, 0]}\n  - {name: l, a: [0, 1], b: [1, 1]}\n");
+  EXPECT_NE(line.find("lines[1]: key 'name' ('l')"), std::string::npos) << line;
+  EXPECT_NE(errorOf("sensors:\n  - name: a\nlines:\n  - {name: l, a: [1, 1], b: [1, 1]}\n").find("same point"),
+            std::string::npos);
+  EXPECT_NE(errorOf("sensors:\n  - {name: a, topic: ''}\n").find("'topic'"), std::string::npos);
+  // Distinct topics are fine.
+  EXPECT_EQ(errorOf("sensors:\n  - {name: a, topic: /a/scan}\n  - {name: b, topic: /b/scan}\n"), "");
+}
+
+TEST(SiteValidation, LoadSiteNamesTheFile) {
+  const std::string dir = testing::makeTempDir("site_validation");
+  const std::string path = dir + "/nan_pose.yaml";
+  std::ofstream(path) << "sensors:\n  - name: a\n    pose: {x: .nan, y: 0, yaw_deg: 0}\n";
+  try {
+    loadSite(path);
+    FAIL() << "a NaN pose was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": sensors[0]: pose: key 'x' must be a finite number"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace laflector::site
