@@ -1,36 +1,93 @@
 #!/usr/bin/env bash
-# Scores laflector-tracker on the simulator's scenarios, runs 1-5, Kalman and
-# particle filter: simulate -> track (maps/tracker_sim.yaml) -> laflector-eval
-# --exclude-unseen --exclude-sitting. One line per scenario, run and model.
-#   scripts/tracker_scores.sh [scenario ...]     (default: all eight)
-#   BUILD_DIR=build MODELS="kalman particle" OUT_DIR=/tmp/scores
+# Scores laflector-tracker on the simulator's scenes: simulate -> track
+# (maps/tracker_sim.yaml, as the demo runs it) -> laflector-eval
+# --exclude-unseen --exclude-sitting. One line per scene and model: MOTA,
+# IDF1, ID switches, the paper criteria's failures, and the recall of the
+# people who stand for the whole window (min/mean over them; laflector-eval's
+# standing_recall).
+#   scripts/tracker_scores.sh [--seed S] [scenario ...]   built-in scenarios, runs 1-5 (default: all)
+#   scripts/tracker_scores.sh [--seed S] trajectories     every ../shared/data/trajectories/*_obsmat.txt,
+#                                                          its densest 60 s, 4 LiDARs (+ one window of
+#                                                          seq_hotel where three people stand throughout)
+# Environment: BUILD_DIR=build  MODELS="kalman particle" (trajectories: kalman)  RUNS="1 2 3 4 5"
+#   OUT_DIR=/tmp/scores (kept; a scene already simulated there is reused)  DATA_DIR=../shared/data
+#   SENSORS=4 (trajectories)  TRACKER_ARGS="..." (extra laflector-tracker flags, e.g. an empty-site
+#   reference: each scene folder also has empty_scans.lcmlog, 10 s of the empty site before the scene)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${BUILD_DIR:-$root/build}/bin"
 out="${OUT_DIR:-$(mktemp -d /tmp/laflector-scores.XXXXXX)}"
-models="${MODELS:-kalman particle}"
-scenarios=("$@")
-[ ${#scenarios[@]} -gt 0 ] || scenarios=(single two crossing behind multi crowd standing faults)
-for s in "${scenarios[@]}"; do
-  for run in 1 2 3 4 5; do
-    d="$out/$s$run"
-    [ -f "$d/gt_tracks.csv" ] || "$bin/laflector-sim" --scenario "$s" --run "$run" --out "$d" > /dev/null
-    for m in $models; do
-      t0=$(date +%s.%N)
-      "$bin/laflector-tracker" --site "$d/site.yaml" --input "$d/scans.lcmlog" --tracks-csv "$d/tracks_$m.csv" \
-        --options "$root/maps/tracker_sim.yaml" --model "$m" --quiet 2> /dev/null
-      t1=$(date +%s.%N)
-      "$bin/laflector-eval" --gt "$d/gt_tracks.csv" --tracks "$d/tracks_$m.csv" --exclude-unseen --exclude-sitting \
-        --json "$d/eval_$m.json" --quiet
-      python3 - "$d/eval_$m.json" "$s" "$run" "$m" "$t0" "$t1" << 'EOF'
+mkdir -p "$out"
+data="${DATA_DIR:-$root/../shared/data}"
+seed=0
+scenes=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seed) seed="$2"; shift 2 ;;
+    --seed=*) seed="${1#--seed=}"; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    *) scenes+=("$1"); shift ;;
+  esac
+done
+[ ${#scenes[@]} -gt 0 ] || scenes=(single two crossing behind multi crowd standing faults pairs queue groups closepass)
+
+# score DIR LABEL MODEL: track DIR's scans with MODEL, score them, print one line.
+score() {
+  local d="$1" label="$2" m="$3" t0 t1
+  t0=$(date +%s.%N)
+  # shellcheck disable=SC2086
+  "$bin/laflector-tracker" --site "$d/site.yaml" --input "$d/scans.lcmlog" --tracks-csv "$d/tracks_$m.csv" \
+    --options "$root/maps/tracker_sim.yaml" --model "$m" --quiet ${TRACKER_ARGS:-} 2> /dev/null
+  t1=$(date +%s.%N)
+  "$bin/laflector-eval" --gt "$d/gt_tracks.csv" --tracks "$d/tracks_$m.csv" --exclude-unseen --exclude-sitting \
+    --json "$d/eval_$m.json" --quiet
+  python3 - "$d/eval_$m.json" "$label" "$m" "$t0" "$t1" << 'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
 p = j["paper"]
 fails = "/".join("0" if p[k] else "1" for k in ("positioning_pass", "classification_pass", "identification_pass"))
-print("%-8s run %s %-8s MOTA %.3f IDF1 %.3f IDSW %3d  paper pos/cls/id failures %s  track %.1f s"
-      % (sys.argv[2], sys.argv[3], sys.argv[4], j["mota"], j["idf1"], j["id_switches"], fails,
-         float(sys.argv[6]) - float(sys.argv[5])))
+st = j.get("standing_recall") or {}
+standing = ("standing %d min %.3f mean %.3f" % (st["people"], st["min"], st["mean"])
+            if st.get("people") else "standing -")
+print("%-26s %-8s MOTA %.3f IDF1 %.3f IDSW %3d  %s  paper pos/cls/id failures %s  track %.1f s"
+      % (sys.argv[2], sys.argv[3], j["mota"], j["idf1"], j["id_switches"], standing, fails,
+         float(sys.argv[5]) - float(sys.argv[4])))
 EOF
+}
+
+for s in "${scenes[@]}"; do
+  if [ "$s" = trajectories ]; then
+    shopt -s nullglob
+    files=("$data"/trajectories/*_obsmat.txt)
+    shopt -u nullglob
+    [ ${#files[@]} -gt 0 ] || { echo "tracker_scores: no $data/trajectories/*_obsmat.txt" >&2; exit 1; }
+    for f in "${files[@]}"; do
+      name="$(basename "$f" _obsmat.txt)"
+      d="$out/traj_${name}_s${seed}"
+      [ -f "$d/gt_tracks.csv" ] ||
+        "$bin/laflector-sim" --trajectories "$f" --sensors "${SENSORS:-4}" --seed "$seed" --out "$d" > "$d.sim.txt"
+      for m in ${MODELS:-kalman}; do score "$d" "$name" "$m"; done
     done
+    # No one stands through a densest minute of these files; in this stretch of
+    # seq_hotel people 361, 369 and 371 stand throughout (standing recall).
+    for fw in "eth_seq_hotel:644.84,18.4"; do
+      name="${fw%%:*}" window="${fw#*:}"
+      f="$data/trajectories/${name}_obsmat.txt"
+      [ -f "$f" ] || continue
+      d="$out/traj_${name}_w${window/,/_}_s${seed}"
+      [ -f "$d/gt_tracks.csv" ] || "$bin/laflector-sim" --trajectories "$f" --window "$window" --sensors "${SENSORS:-4}" \
+        --seed "$seed" --out "$d" > "$d.sim.txt"
+      for m in ${MODELS:-kalman}; do score "$d" "$name@$window" "$m"; done
+    done
+    continue
+  fi
+  for run in ${RUNS:-1 2 3 4 5}; do
+    d="$out/$s$run"
+    [ "$seed" = 0 ] || d="$out/${s}${run}_s$seed"
+    [ -f "$d/gt_tracks.csv" ] ||
+      "$bin/laflector-sim" --scenario "$s" --run "$run" --seed "$seed" --out "$d" > /dev/null
+    label="$s run $run"
+    [ "$seed" = 0 ] || label="$s run $run seed $seed"
+    for m in ${MODELS:-kalman particle}; do score "$d" "$label" "$m"; done
   done
 done

@@ -44,6 +44,9 @@ void addEvalFlags(CLI::App& app, EvalAppArgs& a) {
   app.add_option("--min-dominant-fraction", a.options.criteria.min_dominant_fraction,
                  "paper identification: person frames covered by its dominant track")
       ->capture_default_str();
+  app.add_option("--standing-radius-m", a.options.standing.max_radius_m,
+                 "standing for the whole window: in every frame and never farther than this from the mean position [m]")
+      ->capture_default_str();
   app.add_option("--track-channel", a.track_channel, "tracks channel in an LCM log")->capture_default_str();
   app.add_option("--gt-channel", a.gt_channel, "ground truth channel in an LCM log")->capture_default_str();
   app.add_option("--track-states", a.track_states,

@@ -34,6 +34,7 @@ EvalReport evaluate(const std::vector<GtSample>& gt, const std::vector<TrackSamp
   r.hota = computeHota(r.seq, options.hota);
   r.petra = computePetra(r.seq, options.petra);
   r.criteria = computeCriteria(r.seq, r.mot, options.criteria);
+  r.standing = computeStanding(gt, r.seq, r.mot, options.standing);
   return r;
 }
 
@@ -64,6 +65,10 @@ std::string reportJson(const EvalReport& r) {
   j["petra_mean_m"] = jsonNumber(r.petra.mean_m);
   j["petra_std_m"] = jsonNumber(r.petra.std_m);
   j["petra_penalised_samples"] = r.petra.penalised;
+  j["standing_recall"] = {{"people", r.standing.people},
+                           {"min", jsonNumber(r.standing.min_recall)},
+                           {"mean", jsonNumber(r.standing.mean_recall)},
+                           {"max_radius_m", r.options.standing.max_radius_m}};
   j["num_frames"] = r.seq.frames.size();
   j["num_gt_people"] = r.seq.person_ids.size();
   j["num_tracks"] = r.seq.track_ids.size();
@@ -93,6 +98,8 @@ std::string reportJson(const EvalReport& r) {
     persons.push_back({{"person_id", idJson(r.seq.person_ids[p])},
                        {"frames", ps.frames_present},
                        {"matched", ps.frames_matched},
+                       {"recall", jsonNumber(r.standing.recall[p])},
+                       {"standing", static_cast<bool>(r.standing.standing[p])},
                        {"id_switches", ps.id_switches},
                        {"fragmentations", ps.fragmentations},
                        {"distinct_tracks", ps.distinct_tracks},
@@ -172,6 +179,10 @@ std::string reportTable(const EvalReport& r) {
                   pc.positioning_pass ? "pass" : "FAIL", pc.identification_pass ? "pass" : "FAIL");
     s << line;
   }
+  if (r.standing.people > 0)
+    s << "\nstanding for the whole window (every frame, within " << formatFixed(r.options.standing.max_radius_m, 2)
+      << " m of their mean): " << r.standing.people << " people, recall min " << formatFixed(r.standing.min_recall)
+      << " mean " << formatFixed(r.standing.mean_recall) << "\n";
   const CriteriaResult& c = r.criteria;
   s << "\npaper criteria: positioning " << (c.positioning_pass ? "pass" : "FAIL") << ", classification "
     << (c.classification_pass ? "pass" : "FAIL") << " (right count in " << formatFixed(100.0 * c.count_correct_fraction, 1)

@@ -11,6 +11,7 @@
 #include "eval/identity.h"
 #include "eval/petra.h"
 #include "eval/sequence.h"
+#include "eval/standing.h"
 #include "eval/types.h"
 
 namespace laflector::eval {
@@ -21,6 +22,7 @@ struct EvalOptions {
   HotaOptions hota;                ///< zero_similarity_m = 1.0
   PetraOptions petra;              ///< penalty_m = 5.6
   CriteriaOptions criteria;
+  StandingOptions standing;        ///< max_radius_m = 0.5 (eval/standing.h)
   GtFilter gt_filter;              ///< by default every GT row is scored
 };
 
@@ -32,6 +34,7 @@ struct EvalReport {
   HotaResult hota;
   PetraResult petra;
   CriteriaResult criteria;
+  StandingResult standing;         ///< per-person recall, standing people, standing_recall
   std::string gt_source;
   std::string tracks_source;
   int64_t skipped_gt_rows = 0;     ///< NaN/inf rows of the inputs (counted, not scored)
@@ -42,7 +45,9 @@ EvalReport evaluate(const std::vector<GtSample>& gt, const std::vector<TrackSamp
                     const EvalOptions& options);
 
 /// The JSON summary (NaN values are written as null). Top-level keys
-/// include mota, motp_m, idf1, id_switches, false_positives, misses, matches.
+/// include mota, motp_m, idf1, id_switches, false_positives, misses, matches,
+/// standing_recall {people, min, mean}; each of `persons` has its `recall`
+/// and `standing` (eval/standing.h).
 std::string reportJson(const EvalReport& report);
 /// The plain-text table printed by laflector-eval.
 std::string reportTable(const EvalReport& report);

@@ -1,5 +1,5 @@
 laflector_add_library(sim
-  SOURCES world.cpp raycast.cpp person.cpp scenario.cpp simulate.cpp
+  SOURCES world.cpp raycast.cpp person.cpp scenario.cpp trajectories.cpp simulate.cpp
   DEPS laflector::sensors laflector::site laflector::common laflector::geometry laflector::lcm_types Eigen3::Eigen)
 # Built-in worlds are read from the source tree (LAFLECTOR_MAPS_DIR overrides at run time).
 target_compile_definitions(laflector_sim PRIVATE LAFLECTOR_SIM_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")

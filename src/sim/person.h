@@ -64,20 +64,53 @@ struct BodyParts {
   Circle legs[2];
 };
 
+/// One sample of a recorded trajectory (scenario time). Between samples the
+/// centre follows a cubic Hermite curve through the samples with these
+/// tangents, so it is exact at every sample and C1 between them.
+struct PathSample {
+  double t_s = 0.0;
+  Eigen::Vector2d p{0, 0};      ///< centre [m]
+  Eigen::Vector2d v{0, 0};      ///< tangent (velocity) at the sample [m/s]
+  double heading_rad = 0.0;     ///< facing direction (held while slow)
+  double walked_m = 0.0;        ///< arc length walked before this sample [m]
+};
+
 struct Person {
   int64_t id = 0;
+  int64_t group = 0;           ///< people walking together share a group id (0: none)
   BodySize size;
   std::vector<Phase> phases;   ///< consecutive, t1 of one = t0 of the next
+  /// A recorded path instead of phases (laflector-sim --trajectories): when
+  /// not empty it drives the person and `phases` is ignored. The person
+  /// exists for t in [path_from_s, path_until_s] (inclusive), which lies
+  /// within the samples' span (samples may reach beyond it so the curve at
+  /// the ends is the same as without the cut).
+  std::vector<PathSample> path;
+  double path_from_s = 0.0, path_until_s = 0.0;
   double sway_amplitude_m = 0.015;  ///< small sway while standing still
   double sway_period_s = 4.0;
   double gait_phase0_rad = 0.0;     ///< gait phase at the start
 
-  double tStart() const { return phases.empty() ? 0.0 : phases.front().t0_s; }
-  double tEnd() const { return phases.empty() ? 0.0 : phases.back().t1_s; }
-  /// State at scenario time t [s]; present == false outside [tStart, tEnd).
+  double tStart() const { return !path.empty() ? path_from_s : phases.empty() ? 0.0 : phases.front().t0_s; }
+  double tEnd() const { return !path.empty() ? path_until_s : phases.empty() ? 0.0 : phases.back().t1_s; }
+  /// State at scenario time t [s]; present == false outside [tStart, tEnd)
+  /// (a recorded path: outside [tStart, tEnd]).
   BodyParts at(double t_s) const;
   /// Radius of a circle around the centre containing every body part [m].
   double boundingRadius() const;
+
+ private:
+  BodyParts atPath(double t_s) const;
 };
+
+/// Fills tangents (three-point finite differences, non-uniform times:
+/// Catmull-Rom for equal steps; one-sided at the ends), headings (the
+/// direction of motion, held while slower than 0.2 m/s) and arc lengths of
+/// `samples` (sorted by time, distinct times).
+void finishPath(std::vector<PathSample>& samples);
+/// Centre and velocity on the Hermite curve of `samples` at t (clamped to
+/// the samples' span).
+void pathAt(const std::vector<PathSample>& samples, double t_s, Eigen::Vector2d& p, Eigen::Vector2d& v,
+            double* heading_rad = nullptr, double* walked_m = nullptr);
 
 }  // namespace laflector::sim

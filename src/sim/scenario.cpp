@@ -26,8 +26,8 @@ namespace {
 
 using Eigen::Vector2d;
 
-const std::vector<std::string> kNames = {"single", "two",   "crossing", "behind",
-                                         "multi",  "crowd", "standing", "faults"};
+const std::vector<std::string> kNames = {"single", "two",   "crossing", "behind", "multi",  "crowd",
+                                         "standing", "faults", "pairs", "queue", "groups", "closepass"};
 
 struct Box2 {
   Vector2d lo, hi;
@@ -113,7 +113,8 @@ Vector2d freeStart(Rng& r, const World& w, const Box2& box, double margin, const
 /// and stops that would pass through one of `others` (people planned
 /// before) are not taken: real people do not walk through each other.
 void randomWalk(PathBuilder& b, Rng& r, const World& w, const Box2& box, double t_end, double stop_p,
-                double stop_min, double stop_max, double margin = 0.45, const std::vector<Person>& others = {}) {
+                double stop_min, double stop_max, double margin = 0.45, const std::vector<Person>& others = {},
+                bool dodge = false) {
   int guard = 0;
   while (b.time() < t_end && guard++ < 1000) {
     Vector2d next = b.position();
@@ -137,8 +138,22 @@ void randomWalk(PathBuilder& b, Rng& r, const World& w, const Box2& box, double 
       next = randomFreePoint(r, w, box, margin);
       // After 100 draws a short step aside will do (someone is in the way).
       found = (next - b.position()).norm() > (i < 100 ? 1.5 : 0.5) && segmentClear(w, b.position(), next, margin) &&
-              clearOfPeople(others, b.position(), next, b.time(), v, i < 100 ? stop : 0.0);
+              clearOfPeople(others, b.position(), next, b.time(), v,
+                            std::max(i < 100 ? stop : 0.0, dodge ? 2.0 : 0.0));
     }
+    // dodge: rather than wait where someone planned before will walk, step up to 1 m aside.
+    bool dodged = false;
+    for (int i = 0; dodge && !found && !dodged && i < 100; ++i) {
+      const double a = r.uniform(0.0, 2.0 * geometry::kPi), d = r.uniform(0.3, 1.0);
+      const Vector2d aside = b.position() + d * Vector2d(std::cos(a), std::sin(a));
+      if (w.clearance(aside) >= margin && segmentClear(w, b.position(), aside, margin) &&
+          clearOfPeople(others, b.position(), aside, b.time(), 0.8, 2.0)) {
+        b.walkTo(aside, 0.8);
+        b.stand(0.5);
+        dodged = true;
+      }
+    }
+    if (dodged) continue;
     if (!found) {
       b.stand(0.5);
       continue;
@@ -490,9 +505,270 @@ void makeFaults(Scenario& sc, Rng& r) {
   }
 }
 
+/// A closed rectangular room [0, w] x [0, d] with no furniture.
+World plainRoom(const std::string& name, double w, double d) {
+  World world;
+  world.name = name;
+  world.walls.push_back({{0, 0}, {w, 0}, {w, d}, {0, d}, {0, 0}});
+  return world;
+}
+
+/// Person on a recorded path of samples (finishPath'd here), present over
+/// the samples' whole span.
+void setPath(Person& p, std::vector<PathSample> samples) {
+  finishPath(samples);
+  p.path = std::move(samples);
+  p.path_from_s = p.path.front().t_s;
+  p.path_until_s = p.path.back().t_s;
+}
+
+void makePairs(Scenario& sc, Rng& r) {
+  sc.duration_s = 40.0;
+  const double W = 14.0, D = 8.0;
+  sc.world = plainRoom("sim_pairs", W, D);
+  sc.sensors = perimeterSensors({0, 0}, {W, D}, 4, "lidar");
+  static const double kSeparation[] = {0.45, 0.5, 0.55, 0.6, 0.7};
+  const double sep = kSeparation[sc.run - 1];
+  sc.design_distance_m = sep;
+  sc.description = "6 pairs walk side by side (centres " + std::to_string(sep).substr(0, 4) +
+                   " m apart) across a 14 x 8 m room in three lanes, 4 sensors";
+  // Three lanes 2 m apart, alternating direction; two pairs per lane at the lane's speed.
+  int64_t id = 1, group = 1;
+  for (int lane = 0; lane < 3; ++lane) {
+    const double y0 = 2.0 + 2.0 * lane + r.uniform(-0.1, 0.1);
+    const double dir = lane % 2 == 0 ? 1.0 : -1.0;
+    const double v = r.uniform(0.9, 1.3);
+    double t_start = r.uniform(0.0, 4.0);
+    for (int k = 0; k < 2; ++k, ++group) {
+      // The pair's centre weaves gently (0.2 m, 6 m wavelength); members sit +-sep/2 along its normal.
+      const double phase = r.uniform(0.0, 2.0 * geometry::kPi), A = 0.2, L = 6.0;
+      const double x0 = dir > 0 ? 0.8 : W - 0.8, len = W - 1.6;
+      Person a = makePerson(id++, r), b = makePerson(id++, r);
+      a.group = b.group = group;
+      std::vector<PathSample> sa, sb;
+      for (double u = 0.0;; u = std::min(u + 0.1 * v, len)) {  // u: distance along the lane
+        const double t = t_start + u / v;
+        const double w = 2.0 * geometry::kPi * u / L + phase;
+        const Vector2d c(x0 + dir * u, y0 + A * std::sin(w));
+        const Vector2d tangent = Vector2d(dir, A * 2.0 * geometry::kPi / L * std::cos(w)).normalized();
+        const Vector2d n(-tangent.y(), tangent.x());
+        PathSample q;
+        q.t_s = t;
+        q.p = c + 0.5 * sep * n;
+        sa.push_back(q);
+        q.p = c - 0.5 * sep * n;
+        sb.push_back(q);
+        if (u >= len) break;
+      }
+      setPath(a, std::move(sa));
+      setPath(b, std::move(sb));
+      sc.people.push_back(std::move(a));
+      sc.people.push_back(std::move(b));
+      t_start += r.uniform(12.0, 16.0);
+    }
+  }
+}
+
+void makeQueue(Scenario& sc, Rng& r) {
+  sc.duration_s = 35.0;
+  const double W = 16.0, D = 2.7;
+  sc.world = plainRoom("sim_corridor", W, D);
+  // The counting line across the corridor at the sensor (the "room" is east of it).
+  sc.world.doors.push_back({"line", {W / 2, D}, {W / 2, 0.0}});
+  // Like the counting recordings: one wall-mounted 180 deg sensor, 512 beams, 5.6 m, 10 Hz.
+  SensorSpec s = sensor("corridor", W / 2, 0.05, 90.0, 180.0, 180.0 / 511.0, 10.0, 0.0, 0.25, NoReturnStyle::kInf, 5.6);
+  s.range_min_m = 0.02;
+  sc.sensors = {s};
+  const bool east = sc.run % 2 == 1;
+  const double spacing = r.uniform(1.0, 1.4), v = r.uniform(0.9, 1.2);
+  sc.design_distance_m = spacing;
+  sc.description = "15 people walk in single file (" + std::to_string(spacing).substr(0, 4) +
+                   " m apart) along a 2.7 m corridor past one sensor";
+  const double x0 = east ? 0.6 : W - 0.6, x1 = east ? W - 0.6 : 0.6;
+  // Until the last one has walked the corridor (at most 1 + 14 x 1.4 / 0.9 + 14.8 / 0.9 + 1 ~ 40 s).
+  sc.duration_s = std::ceil(1.0 + 14 * spacing / v + 1.05 * std::abs(x1 - x0) / v + 1.0);
+  for (int i = 0; i < 15; ++i) {
+    Person p = makePerson(i + 1, r);
+    // Lanes across the corridor drift slowly: a walker's y at the start and at the end.
+    const double ya = D / 2 + r.uniform(-0.35, 0.35), yb = D / 2 + r.uniform(-0.35, 0.35);
+    PathBuilder b({x0, ya}, 1.0 + i * spacing / v, east ? 0.0 : geometry::kPi);
+    b.walkTo({0.5 * (x0 + x1), 0.5 * (ya + yb)}, v).walkTo({x1, yb}, v);
+    p.phases = b.build();
+    sc.people.push_back(p);
+  }
+}
+
+void makeGroups(Scenario& sc, Rng& r) {
+  sc.duration_s = 180.0;
+  const double W = 12.0, D = 9.0;
+  sc.world = plainRoom("sim_groups", W, D);
+  sc.sensors = perimeterSensors({0, 0}, {W, D}, 4, "lidar");
+  sc.description = "three groups stand talking for minutes (one from the first scan to the last, one gathers, one leaves) while 4 people walk around them";
+  const Box2 room{{0.7, 0.7}, {W - 0.7, D - 0.7}};
+  int64_t id = 1;
+  // Members on a circle around a centre, facing it.
+  auto circle = [&](const Vector2d& c, int n, double radius, double rot, int64_t group, double t_from, double t_to,
+                    bool walk_in) {
+    for (int k = 0; k < n; ++k) {
+      const double a = rot + 2.0 * geometry::kPi * k / n;
+      const Vector2d at = c + radius * Vector2d(std::cos(a), std::sin(a));
+      Person p = makePerson(id++, r);
+      p.group = group;
+      const double face = a + geometry::kPi;
+      if (walk_in) {
+        // From a free point 3-5 m away, clear of everyone planned before,
+        // arriving one after the other (2 s apart) from t_from.
+        const double arrive = t_from + 2.0 * k;
+        Vector2d from = at;
+        const double v = walkSpeed(r);
+        for (int i = 0; i < 200; ++i) {
+          const double b = r.uniform(0.0, 2.0 * geometry::kPi), d = r.uniform(3.0, 5.0);
+          from = at + d * Vector2d(std::cos(b), std::sin(b));
+          const bool inside = from.x() > room.lo.x() && from.x() < room.hi.x() && from.y() > room.lo.y() &&
+                              from.y() < room.hi.y();
+          const double depart = std::max(0.0, arrive - d / v);
+          if (inside && clearOfPeople(sc.people, from, from, 0.0, v, depart) &&
+              clearOfPeople(sc.people, from, at, depart, v, t_to - arrive))
+            break;
+        }
+        // Waits there from the first scan, then walks over.
+        PathBuilder b(from, 0.0);
+        b.stand(std::max(0.0, arrive - (at - from).norm() / v));
+        b.walkTo(at, v).face(face).stand(t_to - b.time());
+        p.phases = b.build();
+      } else {
+        PathBuilder b(at, t_from, face);
+        b.stand(t_to - t_from);
+        if (t_to < sc.duration_s) randomWalk(b, r, sc.world, room, sc.duration_s, 0.2, 2.0, 4.0, 0.45, sc.people, true);
+        p.phases = b.build();
+      }
+      sc.people.push_back(p);
+    }
+  };
+  const int n_a = 2 + static_cast<int>(r.uniformInt(3)), n_b = 2 + static_cast<int>(r.uniformInt(2));
+  const int n_c = 3 + static_cast<int>(r.uniformInt(2));
+  // Planned in this order so that each avoids those before: A stands from
+  // the first scan to the last; C gathers at 10-20 s and stays; B stands
+  // from the first scan, leaves after 100-130 s and walks about.
+  const Vector2d a_at(r.uniform(3.0, 4.0), r.uniform(5.8, 6.8)), b_at(r.uniform(8.0, 9.0), r.uniform(6.0, 7.0));
+  const Vector2d c_at(r.uniform(5.5, 6.5), r.uniform(2.2, 2.8));
+  const double a_rot = r.uniform(0, 6.3), b_rot = r.uniform(0, 6.3), c_rot = r.uniform(0, 6.3);
+  const double c_from = r.uniform(10.0, 20.0), b_until = r.uniform(100.0, 130.0);
+  circle(a_at, n_a, 0.45, a_rot, 1, 0.0, sc.duration_s, false);
+  // B is in place from the start: C's walkers-in keep clear of it.
+  std::vector<Person> b_placeholders;
+  for (int k = 0; k < n_b; ++k) {
+    const double a = b_rot + 2.0 * geometry::kPi * k / n_b;
+    Person q;
+    PathBuilder pb(b_at + 0.42 * Vector2d(std::cos(a), std::sin(a)), 0.0);
+    pb.stand(b_until);
+    q.phases = pb.build();
+    sc.people.push_back(q);
+  }
+  circle(c_at, n_c, 0.5, c_rot, 3, c_from, sc.duration_s, true);
+  // B's members leave one by one, each keeping clear of those still standing.
+  std::vector<Person> b_standing(sc.people.begin() + n_a, sc.people.begin() + n_a + n_b);
+  sc.people.erase(sc.people.begin() + n_a, sc.people.begin() + n_a + n_b);
+  for (int k = 0; k < n_b; ++k) {
+    const double a = b_rot + 2.0 * geometry::kPi * k / n_b;
+    Person p = makePerson(id++, r);
+    p.group = 2;
+    PathBuilder b(b_at + 0.42 * Vector2d(std::cos(a), std::sin(a)), 0.0, a + geometry::kPi);
+    b.stand(b_until + 2.0 * k);
+    std::vector<Person> others = sc.people;
+    for (int j = k + 1; j < n_b; ++j) {
+      Person q = b_standing[static_cast<std::size_t>(j)];
+      q.phases.back().t1_s = b_until + 2.0 * j;
+      others.push_back(q);
+    }
+    randomWalk(b, r, sc.world, room, sc.duration_s, 0.2, 2.0, 4.0, 0.45, others, true);
+    p.phases = b.build();
+    sc.people.push_back(p);
+  }
+  for (int k = 0; k < 4; ++k) {
+    Person p = makePerson(id++, r);
+    PathBuilder b(freeStart(r, sc.world, room, 0.6, sc.people, 0.0), 0.0);
+    randomWalk(b, r, sc.world, room, sc.duration_s, 0.3, 1.0, 4.0, 0.45, sc.people, true);
+    p.phases = b.build();
+    sc.people.push_back(p);
+  }
+}
+
+void makeClosePass(Scenario& sc, Rng& r) {
+  sc.duration_s = 12.0;
+  sc.sensors = roomSensors();
+  sc.design_distance_m = 0.3;
+  const bool head_on = sc.run <= 3;
+  sc.description = head_on ? "two people pass head-on with their centres 0.3 m apart (shoulders turned)"
+                           : "one person overtakes another with their centres 0.3 m apart";
+  const Vector2d c(4.0, 3.0);
+  const double a1 = head_on ? r.uniform(-0.5 * geometry::kPi, 0.5 * geometry::kPi) : r.uniform(-0.5, 0.5);
+  const Vector2d d(std::cos(a1), std::sin(a1)), n(-d.y(), d.x());
+  Person p1 = makePerson(1, r), p2 = makePerson(2, r);
+  // Slim people (turned shoulders): their legs clear each other at 0.3 m.
+  for (Person* p : {&p1, &p2}) {
+    p->size.hip_half_width_m = 0.08;
+    p->size.leg_radius_m = 0.05;
+    p->size.torso_a_m = 0.2;
+  }
+  const double h = 0.5 * sc.design_distance_m, t0 = 1.0;
+  if (head_on) {
+    // Both reach the centre at the same instant, on parallel lines 0.3 m apart.
+    const double v = r.uniform(0.9, 1.3), half = 2.5;
+    PathBuilder b1(c - half * d + h * n, 0.0, a1), b2(c + half * d - h * n, 0.0, a1 + geometry::kPi);
+    b1.stand(t0).walkTo(c + half * d + h * n, v).stand(sc.duration_s);
+    b2.stand(t0).walkTo(c - half * d - h * n, v).stand(sc.duration_s);
+    p1.phases = b1.build();
+    p2.phases = b2.build();
+  } else {
+    // Person 2 (faster) draws level with person 1 at the centre.
+    const double v1 = r.uniform(0.7, 0.9), v2 = r.uniform(1.3, 1.5), l1 = 2.0, l2 = 2.8;
+    PathBuilder b1(c - l1 * d + h * n, 0.0, a1), b2(c - l2 * d - h * n, 0.0, a1);
+    b1.stand(t0).walkTo(c + l1 * d + h * n, v1).stand(sc.duration_s);
+    b2.stand(t0 + l1 / v1 - l2 / v2).walkTo(c + l2 * d - h * n, v2).stand(sc.duration_s);
+    p1.phases = b1.build();
+    p2.phases = b2.build();
+  }
+  sc.people = {p1, p2};
+}
+
 }  // namespace
 
+std::vector<SensorSpec> perimeterSensors(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, int n,
+                                         const std::string& prefix, double range_max_m) {
+  if (n < 1 || n > 8) throw ConfigError("sensors: 1..8 LiDARs, not " + std::to_string(n));
+  const double H = 0.25, c = 0.2, m = 0.15;
+  const Vector2d mid = 0.5 * (lo + hi);
+  struct Place {
+    const char* name;
+    double x, y, yaw_deg, fov;
+  };
+  const Place places[8] = {{"sw", lo.x() + c, lo.y() + c, 45.0, 270.0},    {"ne", hi.x() - c, hi.y() - c, -135.0, 270.0},
+                           {"se", hi.x() - c, lo.y() + c, 135.0, 270.0},   {"nw", lo.x() + c, hi.y() - c, -45.0, 270.0},
+                           {"s", mid.x(), lo.y() + m, 90.0, 180.0},        {"n", mid.x(), hi.y() - m, -90.0, 180.0},
+                           {"w", lo.x() + m, mid.y(), 0.0, 180.0},         {"e", hi.x() - m, mid.y(), 180.0, 180.0}};
+  const NoReturnStyle styles[4] = {NoReturnStyle::kInf, NoReturnStyle::kNaN, NoReturnStyle::kInf, NoReturnStyle::kZero};
+  std::vector<SensorSpec> out;
+  for (int i = 0; i < n; ++i) {
+    const Place& p = places[i];
+    out.push_back(sensor(prefix + "_" + p.name, p.x, p.y, p.yaw_deg, p.fov, 0.5, 15.0, 0.008 * i, H, styles[i % 4],
+                         range_max_m));
+  }
+  return out;
+}
+
+Person makeRandomPerson(int64_t id, uint64_t seed) {
+  Rng r(seed);
+  return makePerson(id, r);
+}
+
 const std::vector<std::string>& scenarioNames() { return kNames; }
+
+std::string scenarioHelp() {
+  std::string list;
+  for (const auto& n : kNames) list += (list.empty() ? "" : ", ") + n;
+  return "built-in scenario: " + list;
+}
 
 double crossingAngleDeg(int run) {
   static const double kAngles[] = {180.0, 180.0, 120.0, 90.0, 60.0};
@@ -516,7 +792,11 @@ Scenario makeScenario(const std::string& name, int run, uint64_t seed) {
   else if (name == "multi") makeMulti(sc, r);
   else if (name == "crowd") makeCrowd(sc, r);
   else if (name == "standing") makeStanding(sc, r);
-  else makeFaults(sc, r);
+  else if (name == "faults") makeFaults(sc, r);
+  else if (name == "pairs") makePairs(sc, r);
+  else if (name == "queue") makeQueue(sc, r);
+  else if (name == "groups") makeGroups(sc, r);
+  else makeClosePass(sc, r);
   double max_rate = 0.0;
   for (const auto& s : sc.sensors) max_rate = std::max(max_rate, s.rate_hz);
   sc.gt_rate_hz = max_rate > 0 ? max_rate : 10.0;  // at the fastest sensor's rate

@@ -67,13 +67,34 @@ struct Scenario {
   std::string description;  ///< one line: what it tests
   /// Scenario-specific figures tests check (e.g. the crossing angle) [deg or s].
   double crossing_angle_deg = 0.0;
+  /// pairs: centre-to-centre separation of the people walking side by side;
+  /// closepass: the closest centre-to-centre distance of the pass [m].
+  double design_distance_m = 0.0;
 };
 
 /// Built-in scenario names in README order: single, two, crossing, behind,
-/// multi, crowd, standing, faults.
+/// multi, crowd, standing, faults, then what breaks real flows: pairs (pairs
+/// walking side by side), queue (people in single file passing one sensor),
+/// groups (people standing in groups for minutes among walkers), closepass
+/// (two people passing 0.3 m apart).
 const std::vector<std::string>& scenarioNames();
+/// "built-in scenario: single, two, ..." for the --scenario help text.
+std::string scenarioHelp();
 /// Throws ConfigError for an unknown name or a run outside 1..5.
 Scenario makeScenario(const std::string& name, int run, uint64_t seed = 0);
+
+/// LiDARs around the rectangle [lo, hi] as the crowd scenario places them:
+/// first the corners (south-west, north-east, south-east, north-west; 0.2 m in,
+/// 270 deg facing the room's diagonal), then the middles of the walls (south,
+/// north, west, east; 0.15 m in, 180 deg facing in); 0.5 deg, 15 Hz, leg
+/// height 0.25 m, staggered phases and mixed no-return conventions.
+/// Names are `<prefix>_sw`, ... Throws ConfigError unless 1 <= n <= 8.
+std::vector<SensorSpec> perimeterSensors(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, int n,
+                                         const std::string& prefix, double range_max_m = 30.0);
+
+/// A person with a random body, gait phase and sway (the scenarios' draw),
+/// deterministic given `seed`.
+Person makeRandomPerson(int64_t id, uint64_t seed);
 
 /// Crossing angle of `crossing` run k (1..5): 180, 180, 120, 90, 60 degrees.
 double crossingAngleDeg(int run);

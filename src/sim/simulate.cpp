@@ -17,6 +17,7 @@
 #include "sensors/lcm_scan_codec.h"
 #include "sim/raycast.h"
 #include "sim/rng.h"
+#include "sim/trajectories.h"
 #ifdef LAFLECTOR_SIM_HAVE_BAG
 #include "sensors/ros1_bag_writer.h"
 #endif
@@ -297,6 +298,7 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
       row.y = b.center.y();
       row.vx = b.velocity.x();
       row.vy = b.velocity.y();
+      row.group = sc.people[p].group;
       row.sitting = b.sitting;
       row.hits = frame_hits[static_cast<std::size_t>(f)][p];
       out.ground_truth.push_back(row);
@@ -380,7 +382,9 @@ site::Site makeSite(const Scenario& sc) {
 }
 
 std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows) {
-  std::string s = "t,person_id,x,y,vx,vy,sitting,visible,hits\n";
+  bool groups = false;
+  for (const auto& r : rows) groups = groups || r.group != 0;
+  std::string s = groups ? "t,person_id,x,y,vx,vy,sitting,visible,hits,group\n" : "t,person_id,x,y,vx,vy,sitting,visible,hits\n";
   char buf[256];
   for (const auto& r : rows) {
     // Microseconds, rounded, printed exactly (a double would print noise digits at 1.7e9 s).
@@ -389,8 +393,56 @@ std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows) {
                   static_cast<long long>(r.person_id), r.x,
                   r.y, r.vx, r.vy, r.sitting ? 1 : 0, r.visible() ? 1 : 0, r.hits);
     s += buf;
+    if (groups) {
+      s.back() = ',';
+      s += std::to_string(r.group) + "\n";
+    }
   }
   return s;
+}
+
+void writeScanLog(const SimOutput& out, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  lcm::LogFile log(path, "w");
+  if (!log.good()) throw Error(path + ": cannot write the LCM log");
+  int64_t eventnum = 0;
+  std::vector<uint8_t> buf;
+  auto write = [&](int64_t utime, const std::string& channel, const auto& msg) {
+    const int size = msg.getEncodedSize();
+    buf.resize(static_cast<std::size_t>(size));
+    msg.encode(buf.data(), 0, size);
+    lcm::LogEvent ev;
+    ev.eventnum = eventnum++;
+    ev.timestamp = utime;
+    ev.channel = channel;
+    ev.datalen = size;
+    ev.data = buf.data();
+    if (log.writeEvent(&ev) != 0) throw Error(path + ": write failed");
+  };
+  std::size_t gi = 0;
+  const auto& gt = out.ground_truth;
+  auto flushGt = [&](int64_t until_ns, bool all) {
+    while (gi < gt.size() && (all || gt[gi].stamp_ns <= until_ns)) {
+      const int64_t stamp = gt[gi].stamp_ns;
+      laflector_lcm::ground_truth_t m{};
+      m.utime = nsToUtime(stamp);
+      for (; gi < gt.size() && gt[gi].stamp_ns == stamp; ++gi) {
+        m.person_id.push_back(gt[gi].person_id);
+        m.x.push_back(gt[gi].x);
+        m.y.push_back(gt[gi].y);
+        m.visible_plane.push_back(gt[gi].sitting ? 0 : 1);
+      }
+      m.npeople = static_cast<int32_t>(m.person_id.size());
+      write(m.utime, "GROUND_TRUTH", m);
+    }
+  };
+  for (const auto& scan : out.scans) {
+    flushGt(scan.stamp_ns - 1, false);
+    const auto* cfg = out.site.findByName(scan.sensor);
+    write(nsToUtime(scan.stamp_ns), cfg ? cfg->channel : "SCAN_" + scan.sensor, sensors::toLcm(scan));
+  }
+  flushGt(0, true);
 }
 
 void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions& opt) {
@@ -399,49 +451,7 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
   if (ec) throw Error(dir + ": cannot create the output folder: " + ec.message());
   const Scenario& sc = out.scenario;
 
-  if (opt.write_lcmlog) {
-    const std::string path = dir + "/scans.lcmlog";
-    std::filesystem::remove(path, ec);
-    lcm::LogFile log(path, "w");
-    if (!log.good()) throw Error(path + ": cannot write the LCM log");
-    int64_t eventnum = 0;
-    std::vector<uint8_t> buf;
-    auto write = [&](int64_t utime, const std::string& channel, const auto& msg) {
-      const int size = msg.getEncodedSize();
-      buf.resize(static_cast<std::size_t>(size));
-      msg.encode(buf.data(), 0, size);
-      lcm::LogEvent ev;
-      ev.eventnum = eventnum++;
-      ev.timestamp = utime;
-      ev.channel = channel;
-      ev.datalen = size;
-      ev.data = buf.data();
-      if (log.writeEvent(&ev) != 0) throw Error(path + ": write failed");
-    };
-    std::size_t gi = 0;
-    const auto& gt = out.ground_truth;
-    auto flushGt = [&](int64_t until_ns, bool all) {
-      while (gi < gt.size() && (all || gt[gi].stamp_ns <= until_ns)) {
-        const int64_t stamp = gt[gi].stamp_ns;
-        laflector_lcm::ground_truth_t m{};
-        m.utime = nsToUtime(stamp);
-        for (; gi < gt.size() && gt[gi].stamp_ns == stamp; ++gi) {
-          m.person_id.push_back(gt[gi].person_id);
-          m.x.push_back(gt[gi].x);
-          m.y.push_back(gt[gi].y);
-          m.visible_plane.push_back(gt[gi].sitting ? 0 : 1);
-        }
-        m.npeople = static_cast<int32_t>(m.person_id.size());
-        write(m.utime, "GROUND_TRUTH", m);
-      }
-    };
-    for (const auto& scan : out.scans) {
-      flushGt(scan.stamp_ns - 1, false);
-      const auto* cfg = out.site.findByName(scan.sensor);
-      write(nsToUtime(scan.stamp_ns), cfg ? cfg->channel : "SCAN_" + scan.sensor, sensors::toLcm(scan));
-    }
-    flushGt(0, true);
-  }
+  if (opt.write_lcmlog) writeScanLog(out, dir + "/scans.lcmlog");
 
 #ifdef LAFLECTOR_SIM_HAVE_BAG
   if (opt.write_bag) {
@@ -466,6 +476,26 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
   saveWorld(sc.world, dir + "/world.yaml");
 }
 
+SimOutput simulateEmpty(const Scenario& scenario, double seconds) {
+  Scenario sc = scenario;
+  sc.people.clear();
+  for (auto& s : sc.sensors) s.faults.clear();
+  sc.epoch_ns -= secondsToNs(seconds);
+  sc.rng_seed = mixSeed(sc.rng_seed, 0xE3B7);  // other range noise than the scene's first seconds
+  SimOptions opt;
+  opt.duration_s = seconds;
+  return simulate(sc, opt);
+}
+
+namespace {
+
+void writeEmpty(const Scenario& sc, const SimOptions& opt, const std::string& out_dir) {
+  const std::string path = out_dir + "/empty_scans.lcmlog";
+  if (opt.empty_s > 0 && opt.write_lcmlog) writeScanLog(simulateEmpty(sc, opt.empty_s), path);
+}
+
+}  // namespace
+
 std::string runSimulator(const std::string& name, int run, uint64_t seed, const std::string& out_dir,
                          double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps) {
   if (duration_s < 0 || lead_in_s < 0) throw ConfigError("--duration and --lead-in must be >= 0");
@@ -476,12 +506,47 @@ std::string runSimulator(const std::string& name, int run, uint64_t seed, const 
   opt.bumps = bumps;
   const SimOutput out = simulate(sc, opt);
   writeOutputs(out, out_dir, opt);
+  writeEmpty(sc, opt, out_dir);
   std::map<int64_t, int> ids;
   for (const auto& r : out.ground_truth) ids[r.person_id]++;
   std::ostringstream o;
   o << "laflector-sim: " << name << " run " << run << " seed " << seed << ": " << sc.sensors.size() << " sensors, "
     << out.scans.size() << " scans, " << ids.size() << " people, "
     << fmt("%.1f", lead_in_s + (opt.duration_s > 0 ? opt.duration_s : sc.duration_s)) << " s -> " << out_dir;
+  return o.str();
+}
+
+std::string runTrajectories(const std::string& file, const std::string& window, int sensors, uint64_t seed,
+                            const std::string& out_dir, double lead_in_s, const std::vector<SensorBump>& bumps) {
+  if (lead_in_s < 0) throw ConfigError("--lead-in must be >= 0");
+  const TrajectorySet set = readTrajectories(file);
+  TrajectorySceneOptions to;
+  to.sensors = sensors;
+  to.seed = seed;
+  if (!window.empty()) {
+    const TimeWindow w = parseWindow(window);
+    to.has_window = true;
+    to.window_start_s = w.start_s;
+    to.window_duration_s = w.duration_s;
+  }
+  TimeWindow chosen;
+  const Scenario sc = makeTrajectoryScenario(set, to, &chosen);
+  SimOptions opt;
+  opt.lead_in_s = lead_in_s;
+  opt.bumps = bumps;
+  const SimOutput out = simulate(sc, opt);
+  writeOutputs(out, out_dir, opt);
+  writeEmpty(sc, opt, out_dir);
+  std::ostringstream o;
+  o << "laflector-sim: trajectories " << file << " (" << set.format;
+  if (set.frame_step > 0) o << ", frame step " << set.frame_step;
+  o << (set.groups > 0 ? ", " + std::to_string(set.groups) + " groups" : "") << "): window "
+    << fmt("%.3f", chosen.start_s) << "," << fmt("%.3f", chosen.duration_s) << " s ("
+    << (to.has_window ? "given" : "densest") << ", " << fmt("%.2f", chosen.mean_people) << " people at once on average), "
+    << sc.people.size() << " people, " << sc.sensors.size() << " sensors, " << out.scans.size() << " scans, "
+    << out.ground_truth.size() << " GT rows";
+  if (set.skips.total() > 0) o << ", skipped " << set.skips.summary();
+  o << " -> " << out_dir;
   return o.str();
 }
 

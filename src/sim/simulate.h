@@ -40,6 +40,10 @@ struct SimOptions {
   double lead_in_s = 0.0;
   bool write_bag = true;         ///< writeOutputs(): also DIR/scans.bag
   bool write_lcmlog = true;      ///< writeOutputs(): DIR/scans.lcmlog
+  /// runSimulator()/runTrajectories(): also DIR/empty_scans.lcmlog, this many
+  /// seconds of the same world and sensors with nobody in it, stamped just
+  /// before the scene (the empty-site reference); 0 = none.
+  double empty_s = 10.0;
   /// Sensors bumped mid-recording (at most one bump per sensor); each must
   /// name a scenario sensor (ConfigError otherwise).
   std::vector<SensorBump> bumps;
@@ -51,6 +55,7 @@ struct GroundTruthRow {
   int64_t person_id = 0;
   double x = 0.0, y = 0.0;    ///< body centre, site frame [m]
   double vx = 0.0, vy = 0.0;  ///< [m/s]
+  int64_t group = 0;          ///< people walking together share it (0: alone)
   bool sitting = false;       ///< seated: in no scan plane
   int hits = 0;               ///< beams hitting this person in each sensor's scan nearest to the frame (within half its period), summed
   bool visible() const { return hits > 0; }
@@ -84,12 +89,28 @@ site::Site makeSite(const Scenario& scenario);
 /// DIR/gt_tracks.csv, DIR/site.yaml and DIR/world.yaml (and, with bumps,
 /// DIR/site_bumped.yaml: the true poses after them); creates DIR.
 void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions& options = {});
-/// The gt CSV text: header `t,person_id,x,y,vx,vy,sitting,visible,hits`.
+/// The same world and sensors with nobody in it for `seconds`, stamped in
+/// [epoch - seconds, epoch) (before the scene), with other noise; faults and
+/// bumps are left out. Its scans are what an empty-site recording gives.
+SimOutput simulateEmpty(const Scenario& scenario, double seconds);
+/// Writes the scans (SCAN_<name>) and ground truth (GROUND_TRUTH) of `out` as an LCM log.
+void writeScanLog(const SimOutput& out, const std::string& path);
+/// The gt CSV text: header `t,person_id,x,y,vx,vy,sitting,visible,hits`,
+/// plus `group` when some person walks in a group.
 std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows);
 
-/// What the app does: makeScenario + simulate + writeOutputs. Returns a one-line summary.
+/// What the app does: makeScenario + simulate + writeOutputs (+ the empty
+/// recording). Returns a one-line summary.
 std::string runSimulator(const std::string& scenario, int run, uint64_t seed, const std::string& out_dir,
                          double duration_s = 0.0, double lead_in_s = 0.0,
                          const std::vector<SensorBump>& bumps = {});
+
+/// laflector-sim --trajectories FILE [--window START,DUR] [--sensors N]
+/// [--seed S]: reads FILE (sim/trajectories.h), simulates the window (the
+/// densest 60 s when `window` is empty) and writes the outputs and the empty
+/// recording. Returns a one-line summary naming the window.
+std::string runTrajectories(const std::string& file, const std::string& window, int sensors, uint64_t seed,
+                            const std::string& out_dir, double lead_in_s = 0.0,
+                            const std::vector<SensorBump>& bumps = {});
 
 }  // namespace laflector::sim

@@ -44,7 +44,8 @@ struct Expect {
 TEST(Scenario, EveryScenarioRunOneHasTheRightCounts) {
   const std::vector<Expect> expect = {{"single", 1, 1, 2},   {"two", 2, 1, 2},    {"crossing", 2, 1, 2},
                                       {"behind", 1, 1, 2},   {"multi", 6, 3, 4},  {"crowd", 30, 6, 6},
-                                      {"standing", 3, 1, 2}, {"faults", 2, 1, 2}};
+                                      {"standing", 3, 1, 2}, {"faults", 2, 1, 2},  {"pairs", 12, 4, 4},
+                                      {"queue", 15, 1, 1},   {"groups", 12, 4, 4}, {"closepass", 2, 2, 2}};
   ASSERT_EQ(expect.size(), scenarioNames().size());
   for (const auto& e : expect) {
     SCOPED_TRACE(e.name);
