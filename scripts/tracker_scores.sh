@@ -49,9 +49,9 @@ fails = "/".join("0" if p[k] else "1" for k in ("positioning_pass", "classificat
 st = j.get("standing_recall") or {}
 standing = ("standing %d min %.3f mean %.3f" % (st["people"], st["min"], st["mean"])
             if st.get("people") else "standing -")
-print("%-26s %-8s MOTA %.3f IDF1 %.3f IDSW %3d  %s  paper pos/cls/id failures %s  track %.1f s"
-      % (sys.argv[2], sys.argv[3], j["mota"], j["idf1"], j["id_switches"], standing, fails,
-         float(sys.argv[5]) - float(sys.argv[4])))
+print("%-26s %-8s MOTA %.3f IDF1 %.3f IDSW %3d  %s  tracks %d for %d people  paper pos/cls/id failures %s  track %.1f s"
+      % (sys.argv[2], sys.argv[3], j["mota"], j["idf1"], j["id_switches"], standing, p["distinct_tracks"],
+         p["distinct_people"], fails, float(sys.argv[5]) - float(sys.argv[4])))
 EOF
 }
 

@@ -20,14 +20,14 @@ struct Scores {
   double standing_min = NAN, standing_mean = NAN;
 };
 
-Scores scoreTrajectories(const std::string& file, const std::string& window, const std::string& dir) {
+/// sim_args: laflector-sim's scene flags (--trajectories FILE ... or --scenario NAME --run K).
+Scores scoreScene(const std::string& sim_args, const std::string& dir) {
   const std::string bin = testing::binDir() + "/";
   auto run = [](const std::string& cmd) {
     const auto r = testing::runCommand(cmd, 300);
     EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
   };
-  run(bin + "laflector-sim --trajectories " + file + (window.empty() ? "" : " --window " + window) +
-      " --sensors 4 --out " + dir);
+  run(bin + "laflector-sim " + sim_args + " --out " + dir);
   run(bin + "laflector-tracker --site " + dir + "/site.yaml --input " + dir + "/scans.lcmlog --tracks-csv " + dir +
       "/tracks.csv --options " + testing::sourceDir() + "/maps/tracker_sim.yaml --quiet");
   run(bin + "laflector-eval --gt " + dir + "/gt_tracks.csv --tracks " + dir +
@@ -43,7 +43,7 @@ Scores scoreTrajectories(const std::string& file, const std::string& window, con
     s.standing_min = st.at("min").get<double>();
     s.standing_mean = st.at("mean").get<double>();
   }
-  std::cout << file << (window.empty() ? " densest 60 s" : " window " + window) << ": MOTA " << s.mota << " IDF1 "
+  std::cout << sim_args << ": MOTA " << s.mota << " IDF1 "
             << s.idf1 << " IDSW " << s.id_switches << " standing " << s.standing << " min " << s.standing_min
             << " mean " << s.standing_mean << "\n";
   return s;
@@ -54,8 +54,8 @@ Scores scoreTrajectories(const std::string& file, const std::string& window, con
 // tracker's levels when this test was written (18 Dec 2026), so main stays
 // green; raise them towards the targets as the tracker reaches them.
 struct Floor {
-  const char* file;
-  const char* window;  // "" = the densest 60 s
+  const char* file;    // trajectories/<file>_obsmat.txt, or "" for a built-in scenario
+  const char* args;    // --window START,DUR ("" = the densest 60 s), or the scenario's flags
   double mota, idf1;
   int64_t standing;     // people standing for the whole window
   double standing_min;  // their lowest recall (ignored without standing people)
@@ -66,25 +66,32 @@ TEST(TrajectoryScores, TodaysLevelsAreFloorsRaiseThemToTheIssue13Targets) {
       {"eth_seq_eth", "", 0.93, 0.84, 0, 0.0},
       {"eth_seq_hotel", "", 0.92, 0.86, 0, 0.0},
       {"ucy_zara01", "", 0.94, 0.88, 0, 0.0},
-      // The minute of seq_hotel around 650 s: people 361, 369 and 371 stand throughout.
-      {"eth_seq_hotel", "644.84,18.4", 0.82, 0.88, 3, 0.18},
+      // 18.4 s of seq_hotel in which people 361, 369 and 371 stand throughout.
+      {"eth_seq_hotel", "--window 644.84,18.4", 0.82, 0.88, 3, 0.18},
+      // Three groups stand talking for minutes, one of them from the first scan to the last.
+      {"", "--scenario groups --run 1", 0.74, 0.81, 3, 0.0},
   };
   const std::string tmp = testing::makeTempDir("trajectory_scores");
-  int scored = 0;
+  int k = 0;
   for (const auto& f : floors) {
-    SCOPED_TRACE(std::string(f.file) + " " + f.window);
-    const std::string path = testing::dataFile(std::string("trajectories/") + f.file + "_obsmat.txt");
-    if (path.empty()) continue;
-    const Scores s = scoreTrajectories(path, f.window, tmp + "/" + f.file + (*f.window ? "_window" : ""));
+    SCOPED_TRACE(std::string(f.file) + " " + f.args);
+    std::string sim_args = f.args;
+    if (*f.file) {
+      const std::string path = testing::dataFile(std::string("trajectories/") + f.file + "_obsmat.txt");
+      if (path.empty()) {
+        std::cout << "skipped (no ../shared/data): " << f.file << "\n";
+        continue;
+      }
+      sim_args = "--trajectories " + path + " --sensors 4 " + sim_args;
+    }
+    const Scores s = scoreScene(sim_args, tmp + "/scene" + std::to_string(k++));
     EXPECT_GE(s.mota, f.mota);
     EXPECT_GE(s.idf1, f.idf1);
     EXPECT_EQ(s.standing, f.standing);
     if (f.standing > 0) {
       EXPECT_GE(s.standing_min, f.standing_min);
     }
-    ++scored;
   }
-  if (scored == 0) GTEST_SKIP() << "no trajectories in " << testing::dataDir();
 }
 
 }  // namespace
