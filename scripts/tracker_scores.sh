@@ -65,7 +65,7 @@ for s in "${scenes[@]}"; do
       name="$(basename "$f" _obsmat.txt)"
       d="$out/traj_${name}_s${seed}"
       [ -f "$d/gt_tracks.csv" ] ||
-        "$bin/laflector-sim" --trajectories "$f" --sensors "${SENSORS:-4}" --seed "$seed" --out "$d" > "$d.sim.txt"
+        "$bin/laflector-sim" --trajectories "$f" --sensors "${SENSORS:-4}" --seed "$seed" --out "$d" > "$d.sim.txt" 2>&1
       for m in ${MODELS:-kalman}; do score "$d" "$name" "$m"; done
     done
     # No one stands through a densest minute of these files; in this stretch of
@@ -76,7 +76,7 @@ for s in "${scenes[@]}"; do
       [ -f "$f" ] || continue
       d="$out/traj_${name}_w${window/,/_}_s${seed}"
       [ -f "$d/gt_tracks.csv" ] || "$bin/laflector-sim" --trajectories "$f" --window "$window" --sensors "${SENSORS:-4}" \
-        --seed "$seed" --out "$d" > "$d.sim.txt"
+        --seed "$seed" --out "$d" > "$d.sim.txt" 2>&1
       for m in ${MODELS:-kalman}; do score "$d" "$name@$window" "$m"; done
     done
     continue

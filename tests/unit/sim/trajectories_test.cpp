@@ -26,6 +26,17 @@ std::string row(double frame, double id, double x, double y) {
   return b;
 }
 
+/// `parse()` throws an InputError whose message contains `what`.
+template <typename F>
+void expectInputError(F parse, const std::string& what) {
+  try {
+    parse();
+    ADD_FAILURE() << "no error for: " << what;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
 const TrajectoryPerson& person(const TrajectorySet& s, int64_t id) {
   for (const auto& p : s.people)
     if (p.id == id) return p;
@@ -79,12 +90,7 @@ TEST(Obsmat, BadRowsAreCountedSkipsOrErrorsNamingTheLine) {
   EXPECT_DOUBLE_EQ(person(s, 1).samples.back().p.x(), 3.0);  // the first of the repeated samples is kept
 
   auto throwsNaming = [](const std::string& text, const std::string& what) {
-    try {
-      parseObsmat(text, "f.txt");
-      ADD_FAILURE() << "no error for: " << what;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    expectInputError([&] { parseObsmat(text, "f.txt"); }, what);
   };
   throwsNaming(good + "   3.0e+01   1.0e+00   abc   0.0   1.0   0   0   0\n", "f.txt:5: 'abc' is not a number");
   throwsNaming(good + "   3.0e+01   1.0e+00   1.0   0.0   1.0   0   0   0   7\n", "f.txt:5: 9 columns");
@@ -110,12 +116,7 @@ TEST(TrajectoryCsv, AnyColumnOrderAndCountedSkips) {
   EXPECT_DOUBLE_EQ(person(s, 8).tLast(), 0.7);
 
   auto throwsNaming = [](const std::string& text, const std::string& what) {
-    try {
-      parseTrajectoryCsv(text, "b.csv");
-      ADD_FAILURE() << "no error for: " << what;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
+    expectInputError([&] { parseTrajectoryCsv(text, "b.csv"); }, what);
   };
   throwsNaming("t,person_id,x,y,speed\n0,1,0,0,1\n", "b.csv:1: unknown column 'speed'");
   throwsNaming("t,person_id,x\n0,1,0\n", "no column 'y'");
