@@ -40,6 +40,7 @@ endfunction()
 # laflector_add_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s])
 # A GoogleTest binary whose cases ctest discovers one by one. Tests see:
 #   LAFLECTOR_SOURCE_DIR, LAFLECTOR_BINARY_DIR (apps in bin/), LAFLECTOR_DATA_DIR.
+# Every case requires the fixture `shared_untouched` (tests/shared_guard): ../shared must not change.
 function(laflector_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
@@ -51,7 +52,7 @@ function(laflector_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} FIXTURES_REQUIRED shared_untouched LABELS "${ARG_LABELS}")
 endfunction()
 
 # Adds every immediate subfolder of the current folder that has a CMakeLists.txt,

@@ -8,9 +8,12 @@ foreach(p ${doc_pages})
   endif()
   add_test(NAME DocsCommands.${n}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_doc_commands.sh ${p} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(DocsCommands.${n} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  set_tests_properties(DocsCommands.${n} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 FIXTURES_REQUIRED shared_untouched)
 endforeach()
 add_test(NAME DocsCommands.checker_self_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 add_test(NAME DocsCommands.demo_builds_what_it_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_apps_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME DocsCommands.readme_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_length_test.sh ${PROJECT_SOURCE_DIR})
+foreach(t checker_self_test demo_builds_what_it_runs readme_length)
+  set_tests_properties(DocsCommands.${t} PROPERTIES FIXTURES_REQUIRED shared_untouched)
+endforeach()

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -63,11 +64,12 @@ TEST(BumpRealBag, TurnedLaserIsFlaggedAndRecalibratedUntouchedOnesAreNot) {
     out.close();
   }
 
+  // Outputs go to this test's folder only (never beside the recording: ../shared is read-only).
   auto track = [&](const std::string& input, bool recal) {
     tracker_app::OfflineOptions o;
     o.site_path = c.out_path;
     o.input = input;
-    o.tracks_csv = input + ".tracks.csv";
+    o.tracks_csv = dir + "/" + std::filesystem::path(input).filename().string() + (recal ? ".recal" : "") + ".tracks.csv";
     o.auto_recalibrate = recal;
     o.progress = false;
     o.quiet = true;
