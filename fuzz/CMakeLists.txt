@@ -1,7 +1,6 @@
-# libFuzzer targets (only with -DLAFLECTOR_BUILD_FUZZ=ON and clang):
-#   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DLAFLECTOR_BUILD_FUZZ=ON \
-#       -DLAFLECTOR_BUILD_TESTS=OFF -DLAFLECTOR_BUILD_BENCH=OFF
-#   ninja -C build-fuzz fuzz_ros1_bag && build-fuzz/bin/fuzz_ros1_bag -max_total_time=60 fuzz/corpus/ros1_bag
+# libFuzzer targets (only with -DLAFLECTOR_BUILD_FUZZ=ON and clang): `./laflector fuzz [SECONDS]`
+# (scripts/fuzz.sh) configures build-fuzz/ with only these, builds them and runs each on its corpus.
+# Every fuzz_<name>.cpp here is a target with its seeds in corpus/<name>/ (docs/fuzzing.md).
 # The parsers are compiled here again with coverage and ASan/UBSan, so the
 # rest of the build stays uninstrumented.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -19,12 +18,14 @@ target_link_options(laflector_fuzz_parsers PUBLIC -fsanitize=address,undefined)
 target_link_libraries(laflector_fuzz_parsers PUBLIC
   laflector::common laflector::site laflector::lcm_types Eigen3::Eigen BZip2::BZip2 laflector_lz4 ZLIB::ZLIB)
 
-foreach(t scan_t ros1_bag cdr_laser_scan zip lcm_log)
+file(GLOB fuzz_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+foreach(f ${fuzz_sources})
+  string(REGEX REPLACE "^fuzz_(.*)\\.cpp$" "\\1" t ${f})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE laflector_fuzz_parsers)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
-add_executable(make_seed_corpus make_seed_corpus.cpp)
+add_executable(make_seed_corpus EXCLUDE_FROM_ALL make_seed_corpus.cpp)  # `cmake --build build-fuzz --target make_seed_corpus`
 target_sources(make_seed_corpus PRIVATE ${PROJECT_SOURCE_DIR}/src/sensors/ros1_bag_writer.cpp)
 target_link_libraries(make_seed_corpus PRIVATE laflector_fuzz_parsers)
