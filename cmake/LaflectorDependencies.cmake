@@ -16,6 +16,8 @@ find_package(CURL 7.80 REQUIRED)  # InfluxDB sink's HTTP client
 # libmosquitto (MQTT out of laflector-report) ships a pkg-config file only.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
+# Boost.Beast (HTTP + WebSocket for laflector-web) is header-only in Boost 1.74.
+find_package(Boost 1.74 REQUIRED)
 
 find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
 find_library(LZ4_LIBRARY lz4 REQUIRED)

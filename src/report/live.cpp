@@ -20,7 +20,7 @@ bool trackedPeople(const laflector_lcm::tracks_t& msg, std::vector<TrackedPerson
       if (non_finite) non_finite->push_back(tr.id);
       continue;
     }
-    people.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0});
+    people.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0, tr.state});
   }
   return true;
 }

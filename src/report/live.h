@@ -26,6 +26,7 @@ namespace laflector::report {
 struct TrackedPerson {
   int64_t id = 0;
   double x_m = 0, y_m = 0, vx_mps = 0, vy_mps = 0;
+  int8_t state = 0;  ///< track_t::STATE_* (confirmed or coasting)
 };
 
 /// The people of a TRACKS message: its confirmed and coasting tracks with a
