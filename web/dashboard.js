@@ -105,18 +105,16 @@ function drawPlan(plan) {
 }
 
 // ---- people ----
-const trails = new Map();  // id -> [[t, x, y], ...]
-const shapes = new Map();  // id -> {dot, trail, text}
+// Trails grow and shrink one point at a time (SVGPointList), so a frame
+// costs the same whatever their length.
+const shapes = new Map();  // id -> {dot, trail, text, times}
 
 function drawPeople(st) {
   const t = st.utime / 1e6;
   const seen = new Set();
+  const svg = $('plan');
   for (const tr of st.tracks) {
     seen.add(tr.id);
-    let pts = trails.get(tr.id);
-    if (!pts) trails.set(tr.id, (pts = []));
-    pts.push([t, tr.x, tr.y]);
-    while (pts.length > TRAIL_MAX || (pts.length > 1 && t - pts[0][0] > TRAIL_S)) pts.shift();
     let s = shapes.get(tr.id);
     if (!s) {
       const c = personColour(tr.id);
@@ -124,14 +122,28 @@ function drawPeople(st) {
         trail: el('polyline', { class: 'trail', stroke: c, 'data-id': tr.id }, $('trails')),
         dot: el('circle', { class: 'person', r: 0.22, fill: c, 'data-id': tr.id }, $('persons')),
         text: el('text', { class: 'pl' }, $('labels')),
+        times: [],
+        state: '',
       };
       s.text.textContent = tr.id;
       shapes.set(tr.id, s);
     }
+    const p = svg.createSVGPoint();
+    p.x = tr.x;
+    p.y = tr.y;
+    const pts = s.trail.points;
+    pts.appendItem(p);
+    s.times.push(t);
+    while (s.times.length > TRAIL_MAX || (s.times.length > 1 && t - s.times[0] > TRAIL_S)) {
+      pts.removeItem(0);
+      s.times.shift();
+    }
     s.dot.setAttribute('cx', tr.x);
     s.dot.setAttribute('cy', tr.y);
-    s.dot.setAttribute('class', 'person ' + tr.state);
-    s.trail.setAttribute('points', pts.map((p) => p[1] + ',' + p[2]).join(' '));
+    if (s.state !== tr.state) {
+      s.dot.setAttribute('class', 'person ' + tr.state);
+      s.state = tr.state;
+    }
     s.text.setAttribute('x', tr.x + 0.25);
     s.text.setAttribute('y', -tr.y - 0.25);
   }
@@ -139,14 +151,18 @@ function drawPeople(st) {
     if (seen.has(id)) continue;
     s.dot.remove(); s.trail.remove(); s.text.remove();
     shapes.delete(id);
-    trails.delete(id);
   }
 }
 
 // ---- tables ----
+let tablesKey = '';
 function drawTables(st) {
   $('people').textContent = st.people;
   const plan = laflector.plan;
+  const key = JSON.stringify([st.zones, st.lines, st.sensors, st.sensor_info && Object.values(st.sensor_info).map((i) => [i.rate_hz, i.last_error]),
+    Object.values(st.dwell).map((d) => [fmtS(d.now_mean_s), d.visits, fmtS(d.mean_s)])]);
+  if (key === tablesKey) return;
+  tablesKey = key;
   const zb = $('zone-table').tBodies[0];
   zb.textContent = '';
   for (const z of plan ? plan.zones.map((z) => z.name) : Object.keys(st.zones)) {

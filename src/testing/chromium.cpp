@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -173,9 +174,13 @@ std::string HeadlessChromium::screenshotPng() {
 }
 
 double HeadlessChromium::cpuSeconds() const {
-  // Sum utime+stime of every process in the browser's group.
-  double total = 0;
-  bool any = false;
+  // utime + stime of the browser and every process descending from it (its
+  // zygote and renderers start sessions of their own, so not its group).
+  struct Proc {
+    long ppid = 0;
+    double cpu_s = 0;
+  };
+  std::map<long, Proc> procs;
   const long tick = sysconf(_SC_CLK_TCK);
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
@@ -186,18 +191,30 @@ double HeadlessChromium::cpuSeconds() const {
     const auto close = line.rfind(')');
     if (close == std::string::npos) continue;
     std::istringstream rest(line.substr(close + 2));
-    std::string state;
-    long ppid = 0, pgrp = 0;
-    rest >> state >> ppid >> pgrp;
-    if (pgrp != pid_) continue;
-    std::string skip;
-    for (int i = 0; i < 9; ++i) rest >> skip;  // session .. cmajflt
+    std::string state, skip;
+    Proc p;
+    rest >> state >> p.ppid;
+    for (int i = 0; i < 9; ++i) rest >> skip;  // pgrp .. cmajflt (fields 5-13)
     double ut = 0, st = 0;
     rest >> ut >> st;
-    total += (ut + st) / static_cast<double>(tick);
-    any = true;
+    p.cpu_s = (ut + st) / static_cast<double>(tick);
+    procs[std::stol(name)] = p;
   }
-  return any ? total : -1.0;
+  if (!procs.count(pid_)) return -1.0;
+  double total = 0;
+  for (const auto& [pid, p] : procs) {
+    long a = pid;
+    for (int depth = 0; depth < 16 && a > 1; ++depth) {
+      if (a == pid_) {
+        total += p.cpu_s;
+        break;
+      }
+      const auto it = procs.find(a);
+      if (it == procs.end()) break;
+      a = it->second.ppid;
+    }
+  }
+  return total;
 }
 
 std::string decodeBase64(const std::string& text) {

@@ -37,7 +37,7 @@ class HeadlessChromium {
   /// A PNG of the page as it is drawn now.
   std::string screenshotPng();
   pid_t pid() const { return pid_; }
-  /// CPU time Chromium's processes (the whole group) used so far [s]; -1 if unknown.
+  /// CPU time Chromium and every process it started used so far [s]; -1 if unknown.
   double cpuSeconds() const;
 
  private:
