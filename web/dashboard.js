@@ -11,7 +11,8 @@
 
 const NS = 'http://www.w3.org/2000/svg';
 const TRAIL_S = 8;         // trail length [s of the run]
-const TRAIL_MAX = 120;     // points per trail
+const TRAIL_POINTS = 6000; // points of all trails together: a crowd gets shorter trails
+const LABEL_MAX = 40;      // more people than this: no id labels (a crowd would be all text)
 const token = new URLSearchParams(location.search).get('token');
 const withToken = (u) => (token ? u + (u.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token) : u);
 
@@ -58,7 +59,10 @@ function grow(x, y) {
 function setViewBox() {
   const b = bounds || { x0: -5, x1: 5, y0: -5, y1: 5 };
   const pad = 1.2;  // room for the labels beside sensors at the edge
-  $('plan').setAttribute('viewBox', [b.x0 - pad, -(b.y1 + pad), b.x1 - b.x0 + 2 * pad, b.y1 - b.y0 + 2 * pad].join(' '));
+  const box = [b.x0 - pad, -(b.y1 + pad), b.x1 - b.x0 + 2 * pad, b.y1 - b.y0 + 2 * pad].join(' ');
+  $('plan-static').setAttribute('viewBox', box);
+  $('plan').setAttribute('viewBox', box);
+  fitCanvas();
 }
 function label(text, x, y, cls) {
   const t = el('text', { x: x, y: -y, class: cls || '' }, $('labels'));
@@ -105,53 +109,80 @@ function drawPlan(plan) {
 }
 
 // ---- people ----
-// Trails grow and shrink one point at a time (SVGPointList), so a frame
-// costs the same whatever their length.
-const shapes = new Map();  // id -> {dot, trail, text, times}
+// People are SVG circles (their positions are in the DOM); trails are drawn
+// on a canvas under them: redrawing hundreds of SVG polylines every update
+// costs the browser far more.
+const shapes = new Map();  // id -> {dot, text, colour, trail: [[t, x, y], ...]}
+let view = null;  // site metres -> canvas pixels, as the SVG's viewBox maps them
+
+function fitCanvas() {
+  const c = $('trails'), r = c.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+  c.width = Math.max(1, Math.round(r.width * dpr));
+  c.height = Math.max(1, Math.round(r.height * dpr));
+  const vb = $('plan').viewBox.baseVal;
+  if (!vb || !vb.width) return;
+  const k = Math.min(c.width / vb.width, c.height / vb.height);  // preserveAspectRatio xMidYMid meet
+  view = { k: k, ox: (c.width - k * vb.width) / 2 - k * vb.x, oy: (c.height - k * vb.height) / 2 - k * vb.y };
+}
+window.addEventListener('resize', () => { fitCanvas(); drawTrails(); });
+
+function drawTrails() {
+  const c = $('trails'), ctx = c.getContext('2d');
+  ctx.clearRect(0, 0, c.width, c.height);
+  if (!view) return;
+  const { k, ox, oy } = view;
+  ctx.lineWidth = Math.max(1, 0.06 * k);
+  ctx.lineJoin = 'round';
+  ctx.globalAlpha = 0.55;
+  for (const s of shapes.values()) {
+    if (s.trail.length < 2) continue;
+    ctx.strokeStyle = s.colour;
+    ctx.beginPath();
+    s.trail.forEach(([, x, y], i) => (i ? ctx.lineTo(ox + k * x, oy - k * y) : ctx.moveTo(ox + k * x, oy - k * y)));
+    ctx.stroke();
+  }
+}
 
 function drawPeople(st) {
   const t = st.utime / 1e6;
   const seen = new Set();
-  const svg = $('plan');
+  const trailMax = Math.max(15, Math.min(120, Math.floor(TRAIL_POINTS / Math.max(1, st.tracks.length))));
+  const labels = st.tracks.length <= LABEL_MAX;
+  $('person-labels').setAttribute('class', labels ? '' : 'crowd');
   for (const tr of st.tracks) {
     seen.add(tr.id);
     let s = shapes.get(tr.id);
     if (!s) {
       const c = personColour(tr.id);
       s = {
-        trail: el('polyline', { class: 'trail', stroke: c, 'data-id': tr.id }, $('trails')),
         dot: el('circle', { class: 'person', r: 0.22, fill: c, 'data-id': tr.id }, $('persons')),
-        text: el('text', { class: 'pl' }, $('labels')),
-        times: [],
+        text: el('text', {}, $('person-labels')),
+        colour: c,
+        trail: [],
         state: '',
       };
       s.text.textContent = tr.id;
       shapes.set(tr.id, s);
     }
-    const p = svg.createSVGPoint();
-    p.x = tr.x;
-    p.y = tr.y;
-    const pts = s.trail.points;
-    pts.appendItem(p);
-    s.times.push(t);
-    while (s.times.length > TRAIL_MAX || (s.times.length > 1 && t - s.times[0] > TRAIL_S)) {
-      pts.removeItem(0);
-      s.times.shift();
-    }
+    s.trail.push([t, tr.x, tr.y]);
+    while (s.trail.length > trailMax || (s.trail.length > 1 && t - s.trail[0][0] > TRAIL_S)) s.trail.shift();
     s.dot.setAttribute('cx', tr.x);
     s.dot.setAttribute('cy', tr.y);
     if (s.state !== tr.state) {
       s.dot.setAttribute('class', 'person ' + tr.state);
       s.state = tr.state;
     }
-    s.text.setAttribute('x', tr.x + 0.25);
-    s.text.setAttribute('y', -tr.y - 0.25);
+    if (labels) {
+      s.text.setAttribute('x', tr.x + 0.25);
+      s.text.setAttribute('y', -tr.y - 0.25);
+    }
   }
   for (const [id, s] of shapes) {
     if (seen.has(id)) continue;
-    s.dot.remove(); s.trail.remove(); s.text.remove();
+    s.dot.remove(); s.text.remove();
     shapes.delete(id);
   }
+  drawTrails();
 }
 
 // ---- tables ----
