@@ -11,8 +11,10 @@
 #                                                          seq_hotel where three people stand throughout)
 # Environment: BUILD_DIR=build  MODELS="kalman particle" (trajectories: kalman)  RUNS="1 2 3 4 5"
 #   OUT_DIR=/tmp/scores (kept; a scene already simulated there is reused)  DATA_DIR=../shared/data
-#   SENSORS=4 (trajectories)  TRACKER_ARGS="..." (extra laflector-tracker flags, e.g. an empty-site
-#   reference: each scene folder also has empty_scans.lcmlog, 10 s of the empty site before the scene)
+#   SENSORS=4 (trajectories)  TRACKER_ARGS="..." (extra laflector-tracker flags)
+#   REFERENCE=1 (default): each scene's empty_scans.lcmlog (10 s of the empty site before the scene)
+#   becomes the site's empty-site reference as a user makes one (laflector-map --reference, written to
+#   DIR/reference with the site DIR/site_reference.yaml), and the scene is tracked with it; 0: without
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${BUILD_DIR:-$root/build}/bin"
@@ -33,10 +35,16 @@ done
 
 # score DIR LABEL MODEL: track DIR's scans with MODEL, score them, print one line.
 score() {
-  local d="$1" label="$2" m="$3" t0 t1
+  local d="$1" label="$2" m="$3" t0 t1 site="$1/site.yaml"
+  if [ "${REFERENCE:-1}" = 1 ] && [ -f "$d/empty_scans.lcmlog" ]; then
+    [ -f "$d/site_reference.yaml" ] || "$bin/laflector-map" --site "$d/site.yaml" --input "$d/empty_scans.lcmlog" \
+      --out "$d/reference" --reference --site-out "$d/site_reference.yaml" --quiet > /dev/null
+    site="$d/site_reference.yaml"
+    label="$label ref"
+  fi
   t0=$(date +%s.%N)
   # shellcheck disable=SC2086
-  "$bin/laflector-tracker" --site "$d/site.yaml" --input "$d/scans.lcmlog" --tracks-csv "$d/tracks_$m.csv" \
+  "$bin/laflector-tracker" --site "$site" --input "$d/scans.lcmlog" --tracks-csv "$d/tracks_$m.csv" \
     --options "$root/maps/tracker_sim.yaml" --model "$m" --quiet ${TRACKER_ARGS:-} 2> /dev/null
   t1=$(date +%s.%N)
   "$bin/laflector-eval" --gt "$d/gt_tracks.csv" --tracks "$d/tracks_$m.csv" --exclude-unseen --exclude-sitting \

@@ -16,6 +16,11 @@ struct Detection {
   double width_m = 0.0;      ///< extent first to last point [m]
   int npoints = 0;           ///< beams in the cluster(s)
   double likelihood = 1.0;   ///< person likelihood in [0, 1]
+  /// Most of its returns lie in front of the empty-site reference
+  /// (DetectionPipeline::setReference): a person-shaped thing that was not
+  /// there when the site was empty, so a person however long it stays
+  /// (the tracker asks no travel of it). Not sent over LCM.
+  bool off_reference = false;
 };
 
 struct SensorDetections {

@@ -1,6 +1,7 @@
 #include "detection/detection_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -26,6 +27,9 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.map_require_free = m.get<bool>("map_require_free", o.map_require_free);
   o.range_limit_margin_m = m.get<double>("range_limit_margin_m", o.range_limit_margin_m);
   o.range_limit_margin_rel = m.get<double>("range_limit_margin_rel", o.range_limit_margin_rel);
+  o.absorbed_shape = m.get<bool>("absorbed_shape", o.absorbed_shape);
+  o.absorbed_free_m = m.get<double>("absorbed_free_m", o.absorbed_free_m);
+  o.absorbed_min_likelihood = m.get<double>("absorbed_min_likelihood", o.absorbed_min_likelihood);
   o.learned.model = m.get<std::string>("model", o.learned.model);
   o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
   o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
@@ -84,6 +88,8 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
 void DetectorOptions::validate(const std::string& where) const {
   if (!(range_limit_margin_m >= 0.0) || !(range_limit_margin_rel >= 0.0 && range_limit_margin_rel < 0.5))
     throw ConfigError(where + ": range_limit_margin_m must be >= 0 and range_limit_margin_rel in [0, 0.5)");
+  if (!(absorbed_free_m > 0.0) || !(absorbed_min_likelihood >= 0.0 && absorbed_min_likelihood <= 1.0))
+    throw ConfigError(where + ": absorbed_free_m must be > 0 and absorbed_min_likelihood in [0, 1]");
   background.validate(where + ": background");
   cluster.validate(where + ": cluster");
   heuristic.validate(where + ": heuristic");
@@ -112,6 +118,59 @@ void DetectionPipeline::setPersonDetector(std::unique_ptr<PersonDetector> detect
   if (detector) detector_ = std::move(detector);
 }
 
+void DetectionPipeline::setReference(std::shared_ptr<const mapping::BackgroundModel> reference) {
+  reference_ = std::move(reference);
+}
+
+namespace {
+/// Marks each detection whose nearby kept returns (within its half width
+/// plus a leg spacing) lie mostly in front of the reference.
+void markOffReference(std::vector<Detection>& dets, const sensors::Scan& scan, const std::vector<uint8_t>& kept,
+                      const std::vector<uint8_t>& off_ref) {
+  const double inc = scan.angle_increment_rad;
+  const int n = static_cast<int>(scan.size());
+  if (n == 0 || inc == 0.0) return;
+  for (Detection& d : dets) {
+    const double range = d.position_m.norm();
+    if (!(range > 1e-3)) continue;
+    const double radius = 0.5 * d.width_m + 0.15;
+    const double half = std::atan2(radius, range);
+    const double a = std::atan2(d.position_m.y(), d.position_m.x()) - scan.angle_min_rad;
+    const double two_pi = 2.0 * geometry::kPi;
+    int centre = -1;
+    for (double k : {0.0, two_pi, -two_pi}) {
+      const double f = (a + k) / inc;
+      if (f >= -0.5 && f <= n - 0.5) centre = static_cast<int>(std::lround(f));
+    }
+    if (centre < 0) continue;
+    const int w = static_cast<int>(std::ceil(half / std::abs(inc)));
+    int total = 0, off = 0;
+    for (int i = std::max(0, centre - w); i <= std::min(n - 1, centre + w); ++i) {
+      if (!kept[static_cast<std::size_t>(i)]) continue;
+      if ((scan.point(static_cast<std::size_t>(i)) - d.position_m).norm() > radius + 0.1) continue;
+      ++total;
+      off += off_ref[static_cast<std::size_t>(i)];
+    }
+    d.off_reference = total > 0 && 2 * off >= total;
+  }
+}
+/// Neither neighbour of the cluster (the first returns outside it) lies
+/// within `free_m` behind it or in front of it: it stands free of walls.
+bool standsFree(const Cluster& c, const sensors::Scan& scan, double free_m) {
+  if (c.beams.empty()) return false;
+  const int n = static_cast<int>(scan.size());
+  auto sideFree = [&](int i, int step) {
+    for (int k = 0; k < 3; ++k, i += step) {  // skip up to two no-returns
+      if (i < 0 || i >= n) return true;
+      if (!scan.isReturn(static_cast<std::size_t>(i))) continue;
+      return scan.ranges_m[static_cast<std::size_t>(i)] > c.range_m + free_m;
+    }
+    return true;
+  };
+  return sideFree(c.beams.front() - 1, -1) && sideFree(c.beams.back() + 1, +1);
+}
+}  // namespace
+
 void DetectionPipeline::setStaticMap(std::shared_ptr<const mapping::StaticMap> map, const geometry::Pose2& T_site_sensor) {
   map_ = std::move(map);
   T_site_sensor_ = T_site_sensor;
@@ -138,17 +197,35 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
       states_[i] = scan.isReturn(i) ? mapping::BeamState::kForeground : mapping::BeamState::kNoReturn;
     }
   }
+  if (reference_) {
+    const std::string bad = reference_->geometryMismatch(scan);
+    if (!bad.empty()) throw InputError("sensor '" + sensor_ + "': the empty-site reference does not match: " + bad);
+    reference_->classify(scan, ref_states_);
+    off_ref_.assign(n, 0);
+  } else {
+    off_ref_.clear();
+  }
   const double range_limit =
       background_ && scan.range_max_m > 0
           ? scan.range_max_m - std::max(options_.range_limit_margin_m, options_.range_limit_margin_rel * scan.range_max_m)
           : std::numeric_limits<double>::infinity();
+  const bool look_absorbed = !reference_ && background_ && options_.absorbed_shape;
+  absorbed_.assign(look_absorbed ? n : 0, 0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (look_absorbed && states_[i] == mapping::BeamState::kBackground && scan.ranges_m[i] <= range_limit)
+      absorbed_[i] = 1;
+    if (reference_ && ref_states_[i] == mapping::BeamState::kForeground && scan.ranges_m[i] <= range_limit) {
+      // In front of the empty site: kept whatever the learnt background
+      // says (it absorbs a person who stands long enough).
+      off_ref_[i] = 1;
+      states_[i] = mapping::BeamState::kForeground;
+    }
     if (states_[i] != mapping::BeamState::kForeground) continue;
     if (scan.ranges_m[i] > range_limit) {
       states_[i] = mapping::BeamState::kBackground;  // at the range limit: flicker, not a person
       continue;
     }
-    if (map_) {
+    if (map_ && !(reference_ && off_ref_[i])) {
       const Eigen::Vector2d p_site = T_site_sensor_ * scan.point(i);
       if (map_->isStatic(p_site) || (options_.map_require_free && map_->stateAt(p_site) != mapping::CellState::kFree)) {
         states_[i] = mapping::BeamState::kBackground;
@@ -169,6 +246,22 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
   out.stamp_ns = scan.stamp_ns;
   out.seq = scan.seq;
   out.detections = detector_->detect(clusters_, ctx);
+  if (reference_) markOffReference(out.detections, scan, moving_, off_ref_);
+  absorbed_detections_.clear();
+  if (look_absorbed) {
+    std::vector<Cluster> free;
+    for (Cluster& c : clusterScan(scan, absorbed_, options_.cluster))
+      if (c.width_m <= 1.0 && standsFree(c, scan, options_.absorbed_free_m)) free.push_back(std::move(c));
+    if (!free.empty()) {
+      std::vector<uint8_t> kept(n, 0);
+      for (const Cluster& c : free)
+        for (int b : c.beams) kept[static_cast<std::size_t>(b)] = 1;
+      DetectorContext actx = ctx;
+      actx.kept_beams = &kept;
+      for (Detection& d : detector_->detect(free, actx))
+        if (d.likelihood >= options_.absorbed_min_likelihood) absorbed_detections_.push_back(d);
+    }
+  }
   return out;
 }
 

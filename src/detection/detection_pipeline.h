@@ -47,6 +47,17 @@ struct DetectorOptions {
   /// centimetres lost at the edge of the range are seen by any other sensor.
   double range_limit_margin_m = 0.05;
   double range_limit_margin_rel = 0.01;
+  /// Without an empty-site reference: also look for person shapes among the
+  /// returns the learnt background has absorbed (someone standing for the
+  /// whole recording). Only clusters that stand free (every neighbouring
+  /// return at least absorbed_free_m farther, or none) and score at least
+  /// absorbed_min_likelihood (two legs, legs together, a torso; not a lone
+  /// leg) are kept, apart from the detections (absorbedDetections()): one
+  /// view cannot tell two legs of a person from two legs of a chair, so
+  /// the tracker pipeline uses them only where two sensors agree.
+  bool absorbed_shape = true;
+  double absorbed_free_m = 0.3;
+  double absorbed_min_likelihood = 0.65;
   mapping::BackgroundOptions background;
   ClusterOptions cluster;
   HeuristicOptions heuristic;
@@ -80,6 +91,15 @@ class DetectionPipeline {
   const mapping::BackgroundModel* background() const { return background_.get(); }
   mapping::BackgroundModel* background() { return background_.get(); }
 
+  /// The empty-site reference of this sensor (laflector-map --reference):
+  /// frozen, never learnt. Returns in front of it are kept for clustering
+  /// even when the learnt background has absorbed them (a person standing
+  /// for the whole recording), and detections made mostly of such returns
+  /// are marked off_reference. Throws InputError when a scan's geometry
+  /// does not match it (see referenceMismatch).
+  void setReference(std::shared_ptr<const mapping::BackgroundModel> reference);
+  const mapping::BackgroundModel* reference() const { return reference_.get(); }
+
   /// Uses a static map (site frame) to reject returns from static structure;
   /// T_site_sensor places this sensor in it. nullptr removes it.
   void setStaticMap(std::shared_ptr<const mapping::StaticMap> map, const geometry::Pose2& T_site_sensor);
@@ -95,9 +115,16 @@ class DetectionPipeline {
 
   /// Views of the last processed scan.
   const std::vector<mapping::BeamState>& beamStates() const { return states_; }
+  /// Per beam of the last scan, 1 where the return lies in front of the
+  /// reference (empty without one).
+  const std::vector<uint8_t>& offReferenceBeams() const { return off_ref_; }
   const std::vector<int>& movingBeams() const { return moving_beams_; }
   const std::vector<Eigen::Vector2d>& movingPoints() const { return moving_points_; }  ///< sensor frame
   const std::vector<Cluster>& clusters() const { return clusters_; }
+  /// Person-shaped free-standing clusters of the last scan among the returns
+  /// the learnt background absorbed (DetectorOptions::absorbed_shape; empty
+  /// with a reference, which finds them itself).
+  const std::vector<Detection>& absorbedDetections() const { return absorbed_detections_; }
 
   const DetectorOptions& options() const { return options_; }
   const std::string& sensor() const { return sensor_; }
@@ -110,6 +137,11 @@ class DetectionPipeline {
   std::unique_ptr<mapping::BackgroundModel> background_;
   std::unique_ptr<PersonDetector> detector_;
   std::shared_ptr<const mapping::StaticMap> map_;
+  std::shared_ptr<const mapping::BackgroundModel> reference_;
+  std::vector<mapping::BeamState> ref_states_;
+  std::vector<uint8_t> off_ref_;
+  std::vector<uint8_t> absorbed_;
+  std::vector<Detection> absorbed_detections_;
   geometry::Pose2 T_site_sensor_;
   std::vector<mapping::BeamState> states_;
   std::vector<uint8_t> moving_;

@@ -14,6 +14,7 @@ tracking::Measurement toSiteFrame(const detection::Detection& d, const geometry:
   m.R_m2 = T.rotateCovariance(d.covariance);
   m.sensor = sensor_index;
   m.likelihood = d.likelihood;
+  m.by_shape = d.off_reference;
   return m;
 }
 

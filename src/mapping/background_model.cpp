@@ -99,6 +99,7 @@ void BackgroundModel::update(const sensors::Scan& scan) {
   dt_s = std::min(dt_s, options_.max_dt_s);
   last_stamp_ns_ = std::max(last_stamp_ns_, scan.stamp_ns);
   ++scans_;
+  learnt_s_ += dt_s;
   const double beta = 1.0 - std::exp(-dt_s / options_.presence_tau_s);
   for (std::size_t i = 0; i < beams_; ++i) {
     const float r = scan.ranges_m[i];
@@ -222,6 +223,41 @@ void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double
       if (!surface_behind && continuesBackground(i, m)) m.background = true;
     }
   }
+}
+
+int BackgroundModel::promoteSteady(double min_fraction) {
+  if (!(min_fraction > 0.0 && min_fraction <= 1.0)) throw ConfigError("promoteSteady: min_fraction must be in (0, 1]");
+  if (!(learnt_s_ > 0.0)) return 0;
+  int promoted = 0;
+  const auto need = static_cast<float>(min_fraction * learnt_s_);
+  for (auto& modes : modes_) {
+    for (RangeMode& m : modes) {
+      if (m.background || m.seen_s < need) continue;
+      m.background = true;
+      ++promoted;
+    }
+  }
+  refreshLimits();
+  return promoted;
+}
+
+std::string BackgroundModel::geometryMismatch(const sensors::Scan& scan) const {
+  if (beams_ == 0) return {};
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << std::setprecision(6) << v;
+    return o.str();
+  };
+  if (scan.size() != beams_)
+    return "scans have " + std::to_string(scan.size()) + " beams, the model " + std::to_string(beams_);
+  // Angles written with 9 digits: allow float round-off, not another layout.
+  const double tol = 1e-5;
+  if (std::abs(static_cast<double>(scan.angle_min_rad) - angle_min_rad_) > tol)
+    return "scans start at " + num(scan.angle_min_rad) + " rad, the model at " + num(angle_min_rad_) + " rad";
+  if (std::abs(static_cast<double>(scan.angle_increment_rad) - angle_increment_rad_) > 1e-7)
+    return "scan beams are " + num(scan.angle_increment_rad) + " rad apart, the model's " +
+           num(angle_increment_rad_) + " rad";
+  return {};
 }
 
 bool BackgroundModel::continuesBackground(std::size_t i, const RangeMode& m) const {

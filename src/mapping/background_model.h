@@ -141,6 +141,20 @@ class BackgroundModel {
   /// Fraction of beams that have a background [0, 1].
   double learntFraction() const;
 
+  /// Empty-site reference learning (laflector-map --reference): the scans
+  /// learnt show the site with nobody in it, so every surface hit in at
+  /// least `min_fraction` of the time learnt becomes background now, without
+  /// waiting for reveal's presence score (a reference of a few seconds is
+  /// complete). Returns the modes promoted.
+  int promoteSteady(double min_fraction = 0.3);
+  /// Time learnt so far (sum of the capped scan intervals) [s].
+  double learntSeconds() const { return learnt_s_; }
+
+  /// Why scans like `scan` cannot be compared with this model (another beam
+  /// count, first angle or increment: another sensor or a reconfigured
+  /// one); empty when they can (or the model has no geometry yet).
+  std::string geometryMismatch(const sensors::Scan& scan) const;
+
   /// Saves the background modes (not the candidates) with the scan
   /// geometry as YAML; load() reads it back (candidates empty).
   void save(const std::string& path) const;
@@ -170,6 +184,7 @@ class BackgroundModel {
   float range_max_m_ = 0.0f;
   int64_t last_stamp_ns_ = 0;
   int64_t scans_ = 0;
+  double learnt_s_ = 0.0;
   std::vector<std::vector<RangeMode>> modes_;
   /// Per beam: the previous scan had a return.
   std::vector<uint8_t> had_return_;

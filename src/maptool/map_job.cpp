@@ -1,5 +1,6 @@
 #include "maptool/map_job.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -7,10 +8,26 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/skip_counter.h"
+#include "common/time.h"
 #include "sensors/site_resolver.h"
 
 namespace laflector::maptool {
 
+std::size_t quietestWindow(const std::vector<int64_t>& counts, std::size_t window_bins) {
+  if (window_bins == 0 || counts.size() <= window_bins) return 0;
+  int64_t sum = 0;
+  for (std::size_t b = 0; b < window_bins; ++b) sum += counts[b];
+  int64_t best = sum;
+  std::size_t best_start = 0;
+  for (std::size_t start = 1; start + window_bins <= counts.size(); ++start) {
+    sum += counts[start + window_bins - 1] - counts[start - 1];
+    if (sum < best) {
+      best = sum;
+      best_start = start;
+    }
+  }
+  return best_start;
+}
 
 MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const MapJobOptions& options) {
   if (site.sensors.empty()) throw ConfigError(site.source_path + ": the site has no sensors");
@@ -56,6 +73,56 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
     progress.finish();
   }
   res.scans_skipped = skips.total();
+  res.learnt_from_ns = res.first_stamp_ns;
+  res.learnt_to_ns = res.last_stamp_ns;
+  if (options.quietest_s < 0 || !std::isfinite(options.quietest_s))
+    throw ConfigError("--quietest must be a number of seconds >= 0");
+  if (options.reference && !(options.reference_min_fraction > 0 && options.reference_min_fraction <= 1))
+    throw ConfigError("reference_min_fraction must be in (0, 1]");
+
+  // The quietest stretch: foreground returns per second against the whole
+  // recording's background, then the backgrounds learnt again from that
+  // stretch alone.
+  const int64_t window_ns = secondsToNs(options.quietest_s);
+  if (options.quietest_s > 0 && res.last_stamp_ns - res.first_stamp_ns > window_ns) {
+    std::vector<int64_t> counts(static_cast<std::size_t>((res.last_stamp_ns - res.first_stamp_ns) / kNsPerS) + 1, 0);
+    {
+      auto source = open();
+      sensors::Scan scan;
+      std::vector<mapping::BeamState> states;
+      while (source->next(scan)) {
+        const int k = resolver->sensorFor(scan);
+        if (k < 0 || models[static_cast<std::size_t>(k)].beams() != scan.size()) continue;
+        if (scan.stamp_ns < res.first_stamp_ns || scan.stamp_ns > res.last_stamp_ns) continue;
+        models[static_cast<std::size_t>(k)].classify(scan, states);
+        int64_t fg = 0;
+        for (auto st : states) fg += st == mapping::BeamState::kForeground;
+        counts[static_cast<std::size_t>((scan.stamp_ns - res.first_stamp_ns) / kNsPerS)] += fg;
+      }
+    }
+    const auto bins = static_cast<std::size_t>(std::ceil(options.quietest_s - 1e-9));
+    const std::size_t start = quietestWindow(counts, bins);
+    res.learnt_from_ns = res.first_stamp_ns + static_cast<int64_t>(start) * kNsPerS;
+    res.learnt_to_ns = std::min(res.last_stamp_ns, res.learnt_from_ns + window_ns);
+    res.quietest_foreground = 0;
+    for (std::size_t b = start; b < std::min(counts.size(), start + bins); ++b) res.quietest_foreground += counts[b];
+    for (auto& m : models) m = mapping::BackgroundModel(options.detector.background);
+    for (auto& s : res.sensors) s.scans = 0;
+    auto source = open();
+    sensors::Scan scan;
+    while (source->next(scan)) {
+      const int k = resolver->sensorFor(scan);
+      if (k < 0 || scan.stamp_ns < res.learnt_from_ns || scan.stamp_ns > res.learnt_to_ns) continue;
+      try {
+        models[static_cast<std::size_t>(k)].update(scan);
+      } catch (const InputError&) {
+        continue;  // counted in the first pass
+      }
+      ++res.sensors[static_cast<std::size_t>(k)].scans;
+    }
+  }
+  if (options.reference)
+    for (auto& m : models) m.promoteSteady(options.reference_min_fraction);
 
   // The static map from every placed sensor's background.
   std::vector<mapping::SensorBackground> placed;
@@ -130,6 +197,17 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
   }
   renderMovingPoints(site, res, dir + "moving_points.png", options.picture_max_px);
   res.written.push_back(dir + "moving_points.png");
+  if (options.reference) {
+    const std::string site_path = options.site_out.empty() ? site.source_path : options.site_out;
+    if (site_path.empty()) return res;  // a site parsed from text (tests): nothing to write
+    site::Site with = site;
+    const fs::path site_dir = fs::absolute(fs::path(site_path)).lexically_normal().parent_path();
+    with.reference = fs::absolute(fs::path(options.out_dir)).lexically_normal().lexically_relative(site_dir).string();
+    if (with.reference.empty()) with.reference = fs::absolute(fs::path(options.out_dir)).string();
+    site::saveSite(with, site_path);
+    res.site_written = site_path;
+    res.written.push_back(site_path);
+  }
   return res;
 }
 

@@ -26,6 +26,20 @@ struct MapJobOptions {
   int picture_max_px = 1200;             ///< longer side of moving_points.png
   bool quiet = false;
   std::vector<std::string> topics;       ///< --topic: the scan topics read (sensors::SiteResolver's `selected`)
+  /// Learn the backgrounds from the quietest stretch of this many seconds
+  /// only: the one with the fewest returns in front of the background the
+  /// whole recording teaches (1 s steps). 0, or a recording no longer than
+  /// this: all of it. (A person who stands through the whole recording is in
+  /// that background too: no stretch can show the site without them.)
+  double quietest_s = 0.0;
+  /// Write the backgrounds as the site's empty-site reference: every surface
+  /// hit in at least reference_min_fraction of the time learnt is background
+  /// (BackgroundModel::promoteSteady; a few seconds of an empty site
+  /// suffice), and the site file gets `reference: <out_dir>` (relative to it).
+  bool reference = false;
+  double reference_min_fraction = 0.3;
+  /// Site file written with the reference key; empty: the input site file.
+  std::string site_out;
 };
 
 struct MovingPoint {
@@ -51,7 +65,20 @@ struct MapJobResult {
   mapping::StaticMap map;
   std::vector<std::string> written;  ///< files written
   int64_t first_stamp_ns = 0, last_stamp_ns = 0;
+  /// The stretch the backgrounds were learnt from (the whole recording
+  /// unless quietest_s chose one) [ns].
+  int64_t learnt_from_ns = 0, learnt_to_ns = 0;
+  /// Returns in front of the whole recording's background in that stretch
+  /// (-1 when quietest_s was not asked).
+  int64_t quietest_foreground = -1;
+  std::string site_written;  ///< site file with the reference key (reference only)
 };
+
+/// Start of the quietest window: `counts[b]` are the foreground returns in
+/// second b; the window of `window_bins` consecutive seconds with the
+/// fewest (the earliest of equals). 0 when counts has no more than
+/// window_bins entries.
+std::size_t quietestWindow(const std::vector<int64_t>& counts, std::size_t window_bins);
 
 /// Opens the recording (again) for each pass.
 using SourceFactory = std::function<std::unique_ptr<sensors::ScanSource>()>;
@@ -68,7 +95,8 @@ MapJobResult runMapJob(const site::Site& site, const SourceFactory& open, const 
 /// opens the recording with sensors::openRecording, runs the job and prints a
 /// summary to stdout.
 void runMapApp(const std::string& site_path, const std::string& input, const std::string& out_dir,
-               const std::string& options_path, bool quiet, const std::vector<std::string>& topics = {});
+               const std::string& options_path, bool quiet, const std::vector<std::string>& topics = {},
+               double quietest_s = 0.0, bool reference = false, const std::string& site_out = "");
 
 /// Renders moving_points.png: the map, the sensors and the moving points
 /// coloured by time (a colour bar gives the seconds).

@@ -82,6 +82,7 @@ Site parseNode(const YAML::Node& root, const std::string& where) {
   Site site;
   site.name = m.get<std::string>("name", std::filesystem::path(where).stem().string());
   site.map = m.get<std::string>("map", "");
+  site.reference = m.get<std::string>("reference", "");
   for (auto& sm : m.mapList("sensors")) site.sensors.push_back(readSensor(std::move(sm)));
   if (site.sensors.empty()) throw ConfigError(where + ": 'sensors' must list at least one sensor");
   for (auto& zm : m.mapList("zones")) {
@@ -197,6 +198,7 @@ std::string siteToYaml(const Site& site) {
   o << std::setprecision(10);
   o << "name: " << site.name << "\n";
   if (!site.map.empty()) o << "map: " << site.map << "\n";
+  if (!site.reference.empty()) o << "reference: " << site.reference << "\n";
   o << "sensors:\n";
   for (const auto& s : site.sensors) {
     o << "  - name: " << s.name << "\n";
@@ -229,6 +231,14 @@ std::string siteToYaml(const Site& site) {
     }
   }
   return o.str();
+}
+
+std::string referenceDir(const Site& site) {
+  namespace fs = std::filesystem;
+  if (site.reference.empty()) return {};
+  fs::path p(site.reference);
+  if (p.is_relative() && !site.source_path.empty()) p = fs::path(site.source_path).parent_path() / p;
+  return p.lexically_normal().string();
 }
 
 std::vector<geometry::Pose2> sensorPoses(const Site& site) {

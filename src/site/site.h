@@ -52,6 +52,10 @@ struct CountingLine {
 struct Site {
   std::string name;                ///< defaults to the file's stem
   std::string map;                 ///< optional static map (.gridmap.gz or map.yaml), relative to the file
+  /// Optional empty-site reference: a folder of background_<sensor>.yaml
+  /// (laflector-map --reference), relative to the file. The tracker and the
+  /// view find people in front of it however long they stand.
+  std::string reference;
   std::vector<SensorConfig> sensors;
   std::vector<Zone> zones;
   std::vector<CountingLine> lines;
@@ -63,6 +67,10 @@ struct Site {
   const SensorConfig* findByChannel(const std::string& channel) const;
   bool allPosesKnown() const;
 };
+
+/// The site's `reference:` folder resolved against the site file's folder
+/// (absolute paths as given); empty when the site names none.
+std::string referenceDir(const Site& site);
 
 /// Site-frame pose of every sensor, in site order (identity where the site has none).
 std::vector<geometry::Pose2> sensorPoses(const Site& site);

@@ -104,6 +104,8 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.options_path = o.options_path;
   oo.detector_options_path = o.detector_options_path;
   oo.background_dir = o.background_dir;
+  oo.reference_dir = o.reference_dir;
+  oo.use_reference = o.use_reference;
   oo.bump_options_path = o.bump_options_path;
   oo.bump_reference_dir = o.bump_reference_dir;
   oo.auto_recalibrate = o.auto_recalibrate;
@@ -112,6 +114,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.model = o.model;
   oo.reorder_window_s = o.reorder_window_s;
   TrackerPipeline pipe(site, loadPipelineOptions(oo));
+  if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   lcm::LCM lcm(o.lcm_url);
   if (!lcm.good()) throw InputError("cannot open LCM URL '" + o.lcm_url + "'");
   LiveResult result;

@@ -20,6 +20,8 @@ struct LiveOptions {
   std::string options_path;
   std::string detector_options_path;
   std::string background_dir;
+  std::string reference_dir;      ///< see OfflineOptions
+  bool use_reference = true;
   std::string bump_options_path;  ///< see OfflineOptions
   std::string bump_reference_dir;
   bool auto_recalibrate = false;

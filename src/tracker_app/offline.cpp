@@ -98,6 +98,8 @@ PipelineOptions loadPipelineOptions(const OfflineOptions& o) {
   if (!(o.reorder_window_s >= 0.0)) throw ConfigError("--reorder-window must be >= 0");
   p.reorder_window_s = o.reorder_window_s;
   p.background_dir = o.background_dir;
+  p.reference_dir = o.reference_dir;
+  p.use_reference = o.use_reference;
   if (!o.bump_options_path.empty()) p.bump = calibration::BumpWatchOptions::fromYaml(o.bump_options_path);
   if (o.auto_recalibrate) p.bump.auto_recalibrate = true;
   p.bump_reference_dir = o.bump_reference_dir;
@@ -110,6 +112,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   const PipelineOptions popt = loadPipelineOptions(o);
   TrackerPipeline pipe(site, popt);
   OfflineResult r;
+  r.reference = pipe.referenceSource();
+  if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   std::unique_ptr<TracksCsvWriter> csv;
   if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv, o.include_coasting);
   std::unique_ptr<TracksLogWriter> lcmlog;
@@ -182,6 +186,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   for (std::size_t i = 0; i < site.sensors.size(); ++i) {
     const auto& c = pipe.counters()[i];
     r.sensors.push_back({site.sensors[i].name, fed_topic[i], c.scans, c.detections, c.dropped});
+    r.sensors.back().reference = pipe.referencePath(static_cast<int>(i));
     r.scans += c.scans;
     if (const BumpGuard* g = pipe.bumpGuard()) {
       SensorSummary& x = r.sensors.back();
@@ -250,13 +255,14 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"reorder_window_s\": " << p.reorder_window_s << ",\n"
     << "  \"warmup_s\": " << (std::isfinite(o.warmup_s) ? std::to_string(o.warmup_s) : std::string("\"all\"")) << ",\n"
     << "  \"options\": \"" << jsonEscape(o.options_path.empty() ? "built-in defaults" : o.options_path) << "\",\n"
+    << "  \"reference\": \"" << jsonEscape(r.reference) << "\",\n"
     << "  \"skips\": \"" << jsonEscape(r.skips) << "\",\n"
     << "  \"sensors\": [";
   for (std::size_t i = 0; i < r.sensors.size(); ++i) {
     const auto& x = r.sensors[i];
     s << (i ? ",\n" : "\n") << "    {\"name\": \"" << jsonEscape(x.name) << "\", \"topic\": \"" << jsonEscape(x.topic)
       << "\", \"scans\": " << x.scans << ", \"detections\": " << x.detections << ", \"dropped\": " << x.dropped
-      << ", \"bump_reference\": \"" << jsonEscape(x.bump_reference) << "\", \"background_mismatch_mean\": "
+      << ", \"reference\": \"" << jsonEscape(x.reference) << "\", \"bump_reference\": \"" << jsonEscape(x.bump_reference) << "\", \"background_mismatch_mean\": "
       << x.mismatch_mean << ", \"background_mismatch_max\": " << x.mismatch_max
       << ", \"bump_excluded_scans\": " << x.bump_excluded << ", \"bump_state\": \""
       << (x.bump_state.empty() ? "off" : x.bump_state) << "\"}";

@@ -26,6 +26,8 @@ struct OfflineOptions {
   std::string options_path;       ///< --options: tracker options YAML (default: built-in = maps/tracker_default.yaml)
   std::string detector_options_path;  ///< --detector-options
   std::string background_dir;     ///< --background
+  std::string reference_dir;      ///< --reference: empty-site reference folder (default: the site's `reference:`)
+  bool use_reference = true;      ///< false: --no-reference
   std::string bump_options_path;  ///< --bump-options: calibration::BumpWatchOptions YAML (maps/bump_default.yaml)
   std::string bump_reference_dir; ///< --bump-reference: folder of reference backgrounds (default: see PipelineOptions)
   bool auto_recalibrate = false;  ///< --auto-recalibrate: recalibrate a bumped sensor in place (overrides the YAML)
@@ -55,6 +57,7 @@ struct SensorSummary {
   int64_t detections = 0;
   int64_t dropped = 0;
   std::string bump_reference;       ///< reference background file; empty: not watched
+  std::string reference;            ///< empty-site reference file; empty: none
   double mismatch_mean = -1.0;      ///< mean windowed background mismatch (-1: no verdict)
   double mismatch_max = -1.0;
   int64_t bump_excluded = 0;        ///< scans left out of tracking (bumped / suspect)
@@ -78,6 +81,8 @@ struct OfflineResult {
   double max_on_static_from_s = 0;       ///< when that stay started (stamp clock) [s]
   Eigen::Vector2d max_on_static_at_m{0, 0};  ///< where it ended (site frame) [m]
   std::vector<SensorSummary> sensors;
+  /// Where the empty-site reference came from, or "none".
+  std::string reference = "none";
   std::vector<calibration::BumpEvent> bump_events;
   std::string skips;           ///< skip summary
   std::vector<TrackRow> track_rows;  ///< confirmed tracks per update (what the CSV holds by default)

@@ -23,6 +23,10 @@ void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
   app.add_option("--options", o.options_path, "tracker options YAML (e.g. maps/tracker_default.yaml)");
   app.add_option("--detector-options", o.detector_options_path, "detector options YAML");
   app.add_option("--background", o.background_dir, "folder of learnt backgrounds <sensor>.yaml");
+  app.add_option("--reference", o.reference_dir,
+                 "folder of the empty-site reference background_<sensor>.yaml (default: the site's reference:)");
+  app.add_flag("--no-reference", [&o](int64_t) { o.use_reference = false; },
+               "ignore the empty-site reference (standing people from shape only)");
   app.add_option("--bump-options", o.bump_options_path, "bumped-sensor check options YAML (maps/bump_default.yaml)");
   app.add_option("--bump-reference", o.bump_reference_dir, "folder of reference backgrounds (default: the site map's)");
   app.add_flag("--auto-recalibrate", o.auto_recalibrate, "recalibrate a bumped sensor in place from its next scans");
@@ -47,7 +51,8 @@ void runTrackerApp(TrackerAppArgs a) {
   }
   LiveOptions& l = a.live;
   l.site_path = o.site_path, l.options_path = o.options_path, l.detector_options_path = o.detector_options_path;
-  l.background_dir = o.background_dir, l.model = o.model, l.tracks_csv = o.tracks_csv, l.quiet = o.quiet;
+  l.background_dir = o.background_dir, l.reference_dir = o.reference_dir, l.use_reference = o.use_reference;
+  l.model = o.model, l.tracks_csv = o.tracks_csv, l.quiet = o.quiet;
   l.bump_options_path = o.bump_options_path, l.bump_reference_dir = o.bump_reference_dir;
   l.auto_recalibrate = o.auto_recalibrate, l.bump_check = o.bump_check, l.recalibrated_out = o.recalibrated_out;
   if (a.reorder_window_given) l.reorder_window_s = o.reorder_window_s;

@@ -1,5 +1,6 @@
 #include "tracker_app/tracker_pipeline.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/error.h"
@@ -40,6 +41,33 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   tracker_.setClutterMap(&clutter_);
   impl_ = std::make_unique<Impl>(secondsToNs(options_.reorder_window_s), &skips_);
   options_.detector.validate("detector options");
+  references_.resize(site_.sensors.size());
+  reference_paths_.resize(site_.sensors.size());
+  if (options_.use_reference && options_.detector.use_background) {
+    const std::string dir = options_.reference_dir.empty() ? site::referenceDir(site_) : options_.reference_dir;
+    const std::string source = options_.reference_dir.empty()
+                                   ? "site key 'reference' of " + site_.source_path
+                                   : "--reference " + options_.reference_dir;
+    if (!dir.empty()) {
+      if (!std::filesystem::is_directory(dir))
+        throw ConfigError(dir + " (" + source + "): not a folder of background_<sensor>.yaml files");
+      for (std::size_t i = 0; i < site_.sensors.size(); ++i) {
+        const std::string& name = site_.sensors[i].name;
+        const std::string path = calibration::findBackgroundFile(dir, name);
+        if (path.empty())
+          throw ConfigError(dir + " (" + source + "): no background_" + name + ".yaml for sensor '" + name +
+                            "' (laflector-map --reference writes one per sensor)");
+        try {
+          references_[i] = std::make_shared<const mapping::BackgroundModel>(
+              mapping::BackgroundModel::load(path, options_.detector.background));
+        } catch (const ConfigError& e) {
+          throw ConfigError(std::string(e.what()) + " (" + source + ")");
+        }
+        reference_paths_[i] = path;
+      }
+      reference_source_ = source;
+    }
+  }
   if (options_.bump_check)
     bump_ = std::make_unique<BumpGuard>(
         site_, options_.bump, bumpReferenceDir(site_, options_.bump_reference_dir, options_.background_dir));
@@ -60,7 +88,26 @@ std::size_t TrackerPipeline::pending() const { return impl_->buffer.pending(); }
 
 std::unique_ptr<detection::DetectionPipeline> TrackerPipeline::newDetector(int sensor) const {
   const site::SensorConfig& cfg = site_.sensors[sensor];
-  return std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+  auto det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
+  if (references_[static_cast<std::size_t>(sensor)]) det->setReference(references_[static_cast<std::size_t>(sensor)]);
+  return det;
+}
+
+std::string TrackerPipeline::referenceNote() const {
+  if (reference_source_ != "none") return {};
+  if (!options_.use_reference) return "empty-site reference off (--no-reference): standing people are found from shape only";
+  return "the site has no empty-site reference (site key 'reference'; laflector-map --reference makes one): "
+         "standing people are found from shape only";
+}
+
+void TrackerPipeline::checkReference(int sensor, const sensors::Scan& scan) const {
+  const auto& ref = references_[static_cast<std::size_t>(sensor)];
+  if (!ref) return;
+  const std::string bad = ref->geometryMismatch(scan);
+  if (bad.empty()) return;
+  throw ConfigError(reference_paths_[static_cast<std::size_t>(sensor)] + " (" + reference_source_ +
+                    "): the empty-site reference does not match sensor '" + site_.sensors[sensor].name +
+                    "': " + bad);
 }
 
 detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
@@ -80,6 +127,7 @@ detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
   if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return;
   if (!sensors::checkScan(scan).empty()) return;
+  checkReference(sensor, scan);
   if (bump_ && !bump_->matchesReference(sensor, scan)) return;  // moved since calibration: not this background
   auto& det = detectorFor(sensor);
   if (!det.background()) return;
@@ -92,7 +140,8 @@ void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
     if (scan.stamp_ns - warmup_first_ns_[sensor] < 3 * kNsPerS) return;
     clutter_.addScan();
     const auto T = site_.sensors[sensor].poseOrIdentity();
-    for (const auto& d : dets.detections) clutter_.addDetection(T * d.position_m);
+    for (const auto& d : dets.detections)
+      if (!d.off_reference) clutter_.addDetection(T * d.position_m);  // a person off the empty site is no clutter
   } catch (const InputError&) {
     // Geometry changed mid-recording: the tracking pass restarts it anyway.
   }
@@ -112,6 +161,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
     skips_.skip("invalid scan", cfg.name + ": " + bad);
     return;
   }
+  checkReference(sensor, scan);
   auto& det = detectors_[sensor];
   detectorFor(sensor);
   if (bump_) {
@@ -121,6 +171,10 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
       // was estimated from (the old one describes the old view).
       site_.sensors[sensor].pose = v.pose;
       visibility_->setPose(sensor, v.pose);
+      // The sensor looks at the site from elsewhere now: its empty-site
+      // reference no longer describes what it sees.
+      if (references_[sensor]) skips_.skip("empty-site reference dropped after recalibration", cfg.name);
+      references_[sensor].reset();
       det = newDetector(sensor);
       if (options_.detector.use_background) {
         mapping::BackgroundModel bg(options_.detector.background);
@@ -159,11 +213,24 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
       (*person)[i] = states[i] == mapping::BeamState::kForeground || states[i] == mapping::BeamState::kUnknown;
   has_scans_[sensor] = 1;
   Item item;
+  tracking::MeasurementBatch shapes;
+  addAgreedShapes(sensor, scan.stamp_ns, det->absorbedDetections(), shapes);
+  if (!shapes.measurements.empty()) {
+    // Their returns are a person's, not static structure: a beam ending on
+    // them hides what is behind (occlusion reasoning).
+    const geometry::Pose2 T_inv = cfg.poseOrIdentity().inverse();
+    for (const auto& m : shapes.measurements) {
+      const Eigen::Vector2d p = T_inv * m.z_m;
+      for (std::size_t i = 0; i < scan.size(); ++i)
+        if (scan.isReturn(i) && (scan.point(i) - p).norm() < 0.35) (*person)[i] = 1;
+    }
+  }
   item.sensor = sensor;
   item.stamp_ns = scan.stamp_ns;
   item.seq = scan.seq;
   item.batch = fusion::toSiteFrame(dets, cfg.poseOrIdentity(), sensor);
   item.batch.stamp_ns = scan.stamp_ns;
+  for (auto& m : shapes.measurements) item.batch.measurements.push_back(m);
   item.scan = std::make_shared<const sensors::Scan>(scan);
   item.person_beams = std::move(person);
   const auto ndet = static_cast<int64_t>(dets.detections.size());
@@ -175,6 +242,39 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
     ++c.dropped;
   }
   runReleased(impl_->buffer.popReady());
+}
+
+void TrackerPipeline::addAgreedShapes(int sensor, int64_t stamp_ns, const std::vector<detection::Detection>& shapes,
+                                      tracking::MeasurementBatch& batch) {
+  const int64_t keep_ns = secondsToNs(options_.shape_agree_s);
+  shapes_seen_.erase(std::remove_if(shapes_seen_.begin(), shapes_seen_.end(),
+                                    [&](const ShapeSeen& x) {
+                                      return x.stamp_ns < stamp_ns - keep_ns || x.sensor == sensor;
+                                    }),
+                     shapes_seen_.end());
+  if (shapes.empty()) return;
+  const geometry::Pose2 T = site_.sensors[sensor].poseOrIdentity();
+  const std::size_t others = shapes_seen_.size();
+  const double min_cos = std::cos(geometry::degToRad(options_.shape_agree_angle_deg));
+  // A person by shape already tracked keeps being seen by one view alone
+  // (the other may be hidden behind someone walking past).
+  std::vector<Eigen::Vector2d> tracked;
+  for (const auto& t : tracker_.confirmedTracks())
+    if (t.by_shape) tracked.push_back(t.x.head<2>());
+  for (const auto& d : shapes) {
+    tracking::Measurement m = fusion::toSiteFrame(d, T, sensor);
+    const Eigen::Vector2d dir = (m.z_m - T.translation()).normalized();
+    shapes_seen_.push_back({stamp_ns, sensor, m.z_m, dir});
+    bool agreed = false;
+    for (std::size_t k = 0; k < others && !agreed; ++k)
+      agreed = (shapes_seen_[k].p_site - m.z_m).norm() <= options_.shape_agree_m &&
+               shapes_seen_[k].dir.dot(dir) <= min_cos;
+    for (std::size_t k = 0; k < tracked.size() && !agreed; ++k)
+      agreed = (tracked[k] - m.z_m).norm() <= options_.shape_agree_m;
+    if (!agreed) continue;
+    m.by_shape = true;  // two views of one person shape, or the one tracked there
+    batch.measurements.push_back(m);
+  }
 }
 
 void TrackerPipeline::addDetections(int sensor, const detection::SensorDetections& dets) {

@@ -40,6 +40,22 @@ struct PipelineOptions {
   /// folder of the site's `map:` (laflector-calibrate's output).
   std::string bump_reference_dir;
   bool bump_check = true;  ///< false: no guard at all
+  /// Folder of the empty-site reference (background_<sensor>.yaml, written
+  /// by laflector-map --reference); empty: the site's `reference:` key.
+  std::string reference_dir;
+  bool use_reference = true;  ///< false: --no-reference (shape and motion only)
+  /// Without a reference: a person shape among the returns the learnt
+  /// background absorbed (DetectionPipeline::absorbedDetections) is tracked
+  /// as a person by shape when another sensor, looking at it from a
+  /// direction at least shape_agree_angle_deg apart, saw one within
+  /// shape_agree_m of it in the last shape_agree_s. Two legs (or a torso)
+  /// in one place from two really different sides: a person's legs centre on
+  /// the person from every side, while the leg pairs of a chair or a table
+  /// seen from two sides are different legs at different places. Two
+  /// sensors side by side (one robot's front and back lasers) never agree.
+  double shape_agree_m = 0.25;
+  double shape_agree_s = 0.5;
+  double shape_agree_angle_deg = 60.0;
 };
 
 struct SensorCounters {
@@ -100,6 +116,13 @@ class TrackerPipeline {
   const detection::DetectionPipeline* detector(int sensor) const;
   const SkipCounter& skips() const { return skips_; }
   std::size_t pending() const;
+  /// The empty-site reference file of a sensor ("" without one).
+  const std::string& referencePath(int sensor) const { return reference_paths_[static_cast<std::size_t>(sensor)]; }
+  /// Where the reference came from ("site key 'reference' of site.yaml",
+  /// "--reference DIR"), or "none" when there is none.
+  const std::string& referenceSource() const { return reference_source_; }
+  /// One line for stderr when there is no reference (else empty).
+  std::string referenceNote() const;
   int64_t updates() const { return updates_; }
 
  private:
@@ -120,6 +143,22 @@ class TrackerPipeline {
   tracking::Tracker tracker_;
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<BumpGuard> bump_;
+  std::vector<std::shared_ptr<const mapping::BackgroundModel>> references_;
+  std::vector<std::string> reference_paths_;
+  std::string reference_source_ = "none";
+  struct ShapeSeen {
+    int64_t stamp_ns;
+    int sensor;
+    Eigen::Vector2d p_site;
+    Eigen::Vector2d dir;  ///< unit bearing from the sensor to it, site frame
+  };
+  std::vector<ShapeSeen> shapes_seen_;  ///< absorbed person shapes of the last shape_agree_s
+  /// The absorbed person shapes of sensor's scan that another sensor confirms.
+  void addAgreedShapes(int sensor, int64_t stamp_ns, const std::vector<detection::Detection>& shapes,
+                       tracking::MeasurementBatch& batch);
+  /// Throws ConfigError naming the file and its source when `scan` cannot be
+  /// compared with the sensor's reference.
+  void checkReference(int sensor, const sensors::Scan& scan) const;
   int64_t updates_ = 0;
   std::vector<tracking::TrackView> published_;
 };

@@ -43,6 +43,7 @@ struct Track {
   Eigen::Vector2d birth_m{0, 0};    // where it was born
   double travel_m = 0.0;            // farthest it has been from there
   bool on_clutter = false;          // born on static clutter: must move to be confirmed
+  bool by_shape = false;            // fed by a person-by-shape detection (Measurement::by_shape)
   std::vector<int64_t> seen_by_ns;  // per sensor, last time it saw this track
 
   bool established() const { return state == TrackState::kConfirmed || state == TrackState::kCoasting; }
@@ -71,6 +72,7 @@ struct Tracker::Impl {
     v.last_seen_ns = t.last_seen_ns;
     v.hits = t.hits;
     v.held = t.held;
+    v.by_shape = t.by_shape;
     for (std::size_t s = 0; s < t.seen_by_ns.size(); ++s)
       if (t.seen_by_ns[s] >= 0 && now_ns - t.seen_by_ns[s] <= kRecentNs) v.sensors_recent |= (uint64_t{1} << s);
     return v;
@@ -156,6 +158,7 @@ struct Tracker::Impl {
     t.held = false;
     t.seen_speed_mps = t.filter->mean().tail<2>().norm();
     t.travel_m = std::max(t.travel_m, (t.filter->mean().head<2>() - t.birth_m).norm());
+    t.by_shape = t.by_shape || m.by_shape;
     if (m.sensor >= 0 && m.sensor < kMaxSensors) {
       if (static_cast<int>(t.seen_by_ns.size()) <= m.sensor) t.seen_by_ns.resize(m.sensor + 1, -1);
       t.seen_by_ns[m.sensor] = stamp;
@@ -180,7 +183,9 @@ struct Tracker::Impl {
       t.born_ns = t_ns;
       t.last_seen_ns = t_ns;
       t.birth_m = ms[j].z_m;
-      t.on_clutter = clutter && clutter->isClutter(ms[j].z_m);
+      t.by_shape = ms[j].by_shape;
+      // A person by shape is no clutter of the site's.
+      t.on_clutter = !t.by_shape && clutter && clutter->isClutter(ms[j].z_m);
       t.hits = 1;
       if (ms[j].sensor >= 0 && ms[j].sensor < kMaxSensors) {
         t.seen_by_ns.assign(ms[j].sensor + 1, -1);
@@ -289,7 +294,7 @@ struct Tracker::Impl {
       }
       const double speed = t.filter->mean().tail<2>().norm();
       if (occupied && !free && t.established() && speed < L.stationary_speed_mps &&
-          t.seen_speed_mps < L.stationary_speed_mps && t.travel_m >= L.hold_min_travel_m) {
+          t.seen_speed_mps < L.stationary_speed_mps && (t.travel_m >= L.hold_min_travel_m || t.by_shape)) {
         // Standing person the detector no longer reports: hold it in place.
         t.last_occupied_ns = t_ns;
         const double hs = L.hold_sigma_m;
@@ -310,7 +315,8 @@ struct Tracker::Impl {
       bool remove = false;
       if (t.state == TrackState::kTentative) {
         const bool enough_hits = t.hits >= L.confirm_hits;
-        if (enough_hits && age >= L.confirm_min_age_s && (!t.on_clutter || t.travel_m >= L.confirm_min_travel_m)) {
+        if (enough_hits && age >= L.confirm_min_age_s &&
+            (!t.on_clutter || t.by_shape || t.travel_m >= L.confirm_min_travel_m)) {
           t.state = TrackState::kConfirmed;
           ++stats.confirmed_ever;
         } else if ((!enough_hits && age > L.tentative_timeout_s) || unseen > L.tentative_max_unseen_s) {

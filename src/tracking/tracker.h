@@ -27,6 +27,16 @@ struct Measurement {
   Eigen::Matrix2d R_m2 = Eigen::Matrix2d::Identity() * 0.01;  ///< its covariance [m^2]
   int sensor = 0;            ///< sensor index (< 64)
   double likelihood = 1.0;   ///< person likelihood [0, 1]
+  /// A person by shape, not motion: person-shaped and in front of the
+  /// empty-site reference (detection::Detection::off_reference), or absorbed
+  /// by the learnt background but person-shaped to two sensors at once
+  /// (tracker_app, no reference). A track it feeds is confirmed and held
+  /// without having moved (no confirm_min_travel_m / hold_min_travel_m).
+  /// Rules that judge static structure (the evidence grid: "always there",
+  /// "never seen free") must not count a by_shape detection as structure:
+  /// with a reference the site was seen empty there, without one two sides
+  /// saw a person's shape; a wall is neither.
+  bool by_shape = false;
 };
 
 /// Everything observed at one instant.
@@ -52,6 +62,9 @@ struct TrackView {
   int hits = 0;
   uint64_t sensors_recent = 0;     ///< bit i: sensor i saw it within the last second
   bool held = false;               ///< kept alive as a standing person without detections
+  /// Fed by a person-shaped detection (Measurement::by_shape): confirmed and
+  /// held without having moved.
+  bool by_shape = false;
 };
 
 struct TrackerStats {

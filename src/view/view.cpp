@@ -1,6 +1,7 @@
 #include "view/view.h"
 
 #include <algorithm>
+#include <iostream>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,6 +62,7 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   tracker_app::PipelineOptions popt;
   popt.reorder_window_s = 0.5;
   tracker_app::TrackerPipeline pipe(site, popt);
+  if (!pipe.referenceNote().empty()) std::cerr << "laflector-view: " << pipe.referenceNote() << "\n";
   const auto poses = site::sensorPoses(site);
   analytics::TrackSetBuilder builder;
   pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {

@@ -28,6 +28,10 @@ Scores scoreScene(const std::string& sim_args, const std::string& dir) {
     EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
   };
   run(bin + "laflector-sim " + sim_args + " --out " + dir);
+  // The site's empty-site reference from the scene's empty_scans.lcmlog, as
+  // a user makes one (and as scripts/tracker_scores.sh does).
+  run(bin + "laflector-map --site " + dir + "/site.yaml --input " + dir + "/empty_scans.lcmlog --out " + dir +
+      "/reference --reference --quiet");
   run(bin + "laflector-tracker --site " + dir + "/site.yaml --input " + dir + "/scans.lcmlog --tracks-csv " + dir +
       "/tracks.csv --options " + testing::sourceDir() + "/maps/tracker_sim.yaml --quiet");
   run(bin + "laflector-eval --gt " + dir + "/gt_tracks.csv --tracks " + dir +
@@ -52,7 +56,10 @@ Scores scoreScene(const std::string& sim_args, const std::string& dir) {
 // Issue 13's targets are MOTA >= 0.95, IDF1 >= 0.90 and recall >= 0.95 of
 // every person standing for the whole window. The floors below are the
 // tracker's levels when this test was written (18 Dec 2026), so main stays
-// green; raise them towards the targets as the tracker reaches them.
+// green; raise them towards the targets as the tracker reaches them. With
+// the empty-site reference (scoreScene makes it) every person standing for
+// the whole window is at the target (standing floors 0.95; measured 0.986
+// on the seq_hotel stretch, 0.999 on groups).
 struct Floor {
   const char* file;    // trajectories/<file>_obsmat.txt, or "" for a built-in scenario
   const char* args;    // --window START,DUR ("" = the densest 60 s), or the scenario's flags
@@ -67,9 +74,9 @@ TEST(TrajectoryScores, TodaysLevelsAreFloorsRaiseThemToTheIssue13Targets) {
       {"eth_seq_hotel", "", 0.92, 0.86, 0, 0.0},
       {"ucy_zara01", "", 0.94, 0.88, 0, 0.0},
       // 18.4 s of seq_hotel in which people 361, 369 and 371 stand throughout.
-      {"eth_seq_hotel", "--window 644.84,18.4", 0.82, 0.88, 3, 0.18},
+      {"eth_seq_hotel", "--window 644.84,18.4", 0.93, 0.95, 3, 0.95},
       // Three groups stand talking for minutes, one of them from the first scan to the last.
-      {"", "--scenario groups --run 1", 0.74, 0.81, 3, 0.0},
+      {"", "--scenario groups --run 1", 0.99, 0.99, 3, 0.95},
   };
   const std::string tmp = testing::makeTempDir("trajectory_scores");
   int k = 0;

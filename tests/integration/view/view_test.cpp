@@ -12,6 +12,8 @@
 #include <opencv2/videoio.hpp>
 
 #include "analytics/tracks.h"
+#include "maptool/map_job.h"
+#include "sim/simulate.h"
 #include "plot/plot.h"
 #include "testing/test_util.h"
 #include "view_test_util.h"
@@ -52,6 +54,66 @@ TEST(ViewTest, FramesOfARealRecordingShowTheTracksWhereTheyAre) {
     }
   }
   EXPECT_GE(checked, 3);
+}
+
+// Someone standing from the first scan to the last (`standing` run 1 cut
+// to 20 s: person 2), with the site's empty-site reference made by
+// laflector-map from 3 s of the empty room: the view tracks and draws them.
+TEST(ViewTest, PersonStandingThroughoutIsDrawnWithTheSiteReference) {
+  const std::string dir = testing::makeTempDir("view_standing");
+  sim::SimOptions so;
+  so.duration_s = 20.0;
+  so.write_bag = false;
+  const sim::SimOutput out = sim::simulate(sim::makeScenario("standing", 1), so);
+  sim::writeOutputs(out, dir, so);
+  sim::Scenario empty = sim::makeScenario("standing", 1);
+  empty.people.clear();
+  sim::SimOptions eo;
+  eo.duration_s = 3.0;
+  const sim::SimOutput e = sim::simulate(empty, eo);
+  maptool::MapJobOptions mo;
+  mo.out_dir = dir + "/reference";
+  mo.quiet = true;
+  mo.reference = true;
+  std::size_t k = 0;
+  maptool::runMapJob(site::loadSite(dir + "/site.yaml"), [&] {
+    k = 0;
+    struct Source : sensors::ScanSource {
+      const std::vector<sensors::Scan>* scans;
+      std::size_t* k;
+      bool next(sensors::Scan& s) override {
+        if (*k >= scans->size()) return false;
+        s = (*scans)[(*k)++];
+        return true;
+      }
+      std::string describe() const override { return "empty room"; }
+    };
+    auto src = std::make_unique<Source>();
+    src->scans = &e.scans;
+    src->k = &k;
+    return src;
+  }, mo);
+  const site::Site site = site::loadSite(dir + "/site.yaml");
+  ASSERT_EQ(site.reference, "reference");
+  ViewOptions o;
+  o.progress = false;
+  const Recording rec = loadRecording(site, dir + "/scans.lcmlog", nullptr, o);
+  Eigen::Vector2d person(0, 0);
+  for (const auto& g : out.ground_truth)
+    if (g.person_id == 2) person = {g.x, g.y};
+  Renderer r(site, rec, o);
+  int drawn = 0;
+  for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    const double t = rec.t_begin_s + f * (rec.t_end_s - rec.t_begin_s);
+    const cv::Mat img = r.render(t);
+    for (const auto& a : tracksAt(rec.tracks, t, o)) {
+      if ((a.p - person).norm() > 0.3) continue;
+      EXPECT_GT(colorNear(img, r.toPixel(a.p), plot::trackColor(a.id), 4, 30), 30) << "t " << t;
+      ++drawn;
+      break;
+    }
+  }
+  EXPECT_EQ(drawn, 5) << "the standing person at every checked time";
 }
 
 TEST(ViewTest, AppRendersVideoAndSnapshotsWithTracksFromCsv) {

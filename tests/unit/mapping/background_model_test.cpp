@@ -275,6 +275,61 @@ TEST(BackgroundModel, ScanWithOtherBeamCountIsAnInputError) {
   EXPECT_THROW(m.update(f.next(f.room)), InputError);
 }
 
+// An empty-site reference from two seconds of an empty room: reveal's
+// presence score needs ~3.5 s, promoteSteady makes every steady surface
+// background at once, and a person standing there later is foreground.
+TEST(BackgroundModel, PromoteSteadyCompletesAShortEmptySiteReference) {
+  Fixture f;
+  BackgroundModel m;
+  f.run(m, f.room, 2.0);
+  EXPECT_LT(m.learntFraction(), 0.5) << "two seconds are too few for reveal alone";
+  EXPECT_NEAR(m.learntSeconds(), 2.0, 0.11);
+  EXPECT_GT(m.promoteSteady(0.3), 300);
+  EXPECT_DOUBLE_EQ(m.learntFraction(), 1.0);
+  SyntheticScene with_person = f.room;
+  with_person.addLegs({3.0, 1.0});
+  EXPECT_GE(f.foreground(m, with_person), 4) << "the legs are in front of the reference";
+  EXPECT_EQ(f.foreground(m, f.room), 0);
+  EXPECT_THROW(m.promoteSteady(0.0), ConfigError);
+}
+
+// A passer-by in the reference recording is hit in few scans: not promoted.
+TEST(BackgroundModel, PromoteSteadyLeavesAPasserByOut) {
+  Fixture f;
+  BackgroundModel m;
+  std::vector<BeamState> st;
+  for (int k = 0; k < 30; ++k) {
+    SyntheticScene s = f.room;
+    if (k < 5) s.addLegs({3.0, 1.0});  // 0.5 s of 3 s
+    m.update(f.next(s));
+  }
+  m.promoteSteady(0.3);
+  SyntheticScene with_person = f.room;
+  with_person.addLegs({3.0, 1.0});
+  EXPECT_GE(f.foreground(m, with_person), 4);
+}
+
+TEST(BackgroundModel, GeometryMismatchNamesBeamsAndAngles) {
+  Fixture f;
+  BackgroundModel m;
+  EXPECT_EQ(m.geometryMismatch(f.next(f.room)), "") << "no geometry yet";
+  f.run(m, f.room, 0.5);
+  EXPECT_EQ(m.geometryMismatch(f.next(f.room)), "");
+  sensors::Scan other = f.next(f.room);
+  other.ranges_m.resize(100);
+  EXPECT_EQ(m.geometryMismatch(other), "scans have 100 beams, the model 360");
+  sensors::Scan turned = f.next(f.room);
+  turned.angle_min_rad += 0.1f;
+  EXPECT_NE(m.geometryMismatch(turned).find("scans start at"), std::string::npos);
+  sensors::Scan finer = f.next(f.room);
+  finer.angle_increment_rad *= 0.5f;
+  EXPECT_NE(m.geometryMismatch(finer).find("rad apart"), std::string::npos);
+  // Saved and loaded (9 digits): still the same geometry.
+  const std::string path = testing::makeTempDir() + "/bg.yaml";
+  m.save(path);
+  EXPECT_EQ(BackgroundModel::load(path).geometryMismatch(f.next(f.room)), "");
+}
+
 TEST(BackgroundOptions, StrictYamlLoadsKeysAndRejectsTypos) {
   const std::string dir = testing::makeTempDir();
   {

@@ -158,5 +158,22 @@ TEST(SiteValidation, LoadSiteNamesTheFile) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SiteTest, ReferenceFolderIsResolvedAgainstTheSiteFileAndSaved) {
+  const std::string dir = testing::makeTempDir("site_reference");
+  std::ofstream(dir + "/site.yaml") << "reference: empty_site\nsensors:\n  - name: a\n";
+  const Site s = loadSite(dir + "/site.yaml");
+  EXPECT_EQ(s.reference, "empty_site");
+  EXPECT_EQ(referenceDir(s), (std::filesystem::path(dir) / "empty_site").string());
+  saveSite(s, dir + "/again.yaml");
+  EXPECT_EQ(loadSite(dir + "/again.yaml").reference, "empty_site");
+  Site absolute = s;
+  absolute.reference = "/data/ref";
+  EXPECT_EQ(referenceDir(absolute), "/data/ref");
+  Site none = s;
+  none.reference.clear();
+  EXPECT_EQ(referenceDir(none), "");
+  EXPECT_EQ(siteToYaml(none).find("reference"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace laflector::site

@@ -1,10 +1,14 @@
 // The whole tracking chain on in-memory scenes with known answers.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
 
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "common/time.h"
 #include "detection/synthetic_scene.h"
 #include "sensors/sim_room.h"
@@ -172,6 +176,93 @@ TEST(PipelineTest, TwoSensorsThreeWalkersGiveThreeTracks) {
     main_ids.insert(best_id);
   }
   EXPECT_EQ(main_ids.size(), 3u) << "one id per walker";
+}
+
+// The empty-site reference named by the site file: a missing per-sensor
+// file and a reference of another scan layout are errors naming the file
+// and the key; a site without one says so (stderr once, summary JSON).
+site::Site siteWithReference(const std::string& dir, const std::string& reference) {
+  const std::string path = dir + "/site.yaml";
+  std::ofstream(path) << "reference: " << reference << "\nsensors:\n  - name: room\n    mount: torso\n";
+  return site::loadSite(path);
+}
+
+sensors::Scan scanOfBeams(int beams) {
+  sensors::Scan s;
+  s.sensor = "room";
+  s.stamp_ns = 1'000'000'000;
+  s.ranges_m.assign(static_cast<std::size_t>(beams), 5.0f);
+  s.angle_min_rad = -1.5f;
+  s.angle_increment_rad = 3.0f / static_cast<float>(beams);
+  s.range_max_m = 10.0f;
+  return s;
+}
+
+TEST(PipelineReference, MissingReferenceFileNamesTheFolderAndTheKey) {
+  const std::string dir = testing::makeTempDir("pipeline_ref_missing");
+  std::filesystem::create_directories(dir + "/ref");
+  const site::Site site = siteWithReference(dir, "ref");
+  try {
+    TrackerPipeline pipe(site, PipelineOptions{});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no background_room.yaml for sensor 'room'"), std::string::npos) << m;
+    EXPECT_NE(m.find("site key 'reference' of " + dir + "/site.yaml"), std::string::npos) << m;
+  }
+  const site::Site nowhere = siteWithReference(dir, "no_such_folder");
+  EXPECT_THROW(TrackerPipeline(nowhere, PipelineOptions{}), ConfigError);
+  PipelineOptions off;
+  off.use_reference = false;  // --no-reference: not even looked at
+  EXPECT_NO_THROW(TrackerPipeline(nowhere, off));
+}
+
+TEST(PipelineReference, ReferenceOfAnotherScanLayoutIsAnErrorNamingFileAndKey) {
+  const std::string dir = testing::makeTempDir("pipeline_ref_mismatch");
+  std::filesystem::create_directories(dir + "/ref");
+  mapping::BackgroundModel ref;
+  ref.update(scanOfBeams(100));
+  ref.promoteSteady();
+  ref.save(dir + "/ref/background_room.yaml");
+  const site::Site site = siteWithReference(dir, "ref");
+  TrackerPipeline pipe(site, PipelineOptions{});
+  EXPECT_EQ(pipe.referencePath(0), dir + "/ref/background_room.yaml");
+  EXPECT_EQ(pipe.referenceNote(), "");
+  EXPECT_NO_THROW(pipe.addScan(0, scanOfBeams(100)));
+  try {
+    pipe.addScan(0, scanOfBeams(120));
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(dir + "/ref/background_room.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("site key 'reference'"), std::string::npos) << m;
+    EXPECT_NE(m.find("scans have 120 beams, the model 100"), std::string::npos) << m;
+  }
+  // The offline warm-up checks too (before any tracking).
+  TrackerPipeline again(site, PipelineOptions{});
+  sensors::Scan turned = scanOfBeams(100);
+  turned.angle_min_rad = 0.5f;
+  EXPECT_THROW(again.warmUp(0, turned), ConfigError);
+}
+
+TEST(PipelineReference, SiteWithoutReferenceSaysSoOnceAndInTheSummary) {
+  sensors::SimRoomOptions ro;
+  const site::Site site = oneSensorSite("room", site::MountHeight::kTorso);
+  OfflineOptions o;
+  o.progress = false;
+  const std::string dir = testing::makeTempDir("pipeline_ref_none");
+  o.summary_json = dir + "/summary.json";
+  ::testing::internal::CaptureStderr();
+  const OfflineResult r =
+      runOffline(site, [&] { return std::make_unique<sensors::SimRoomSource>(ro, 20, 0, "room"); }, o);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  const std::string note = "the site has no empty-site reference";
+  ASSERT_NE(err.find(note), std::string::npos) << err;
+  EXPECT_EQ(err.find(note, err.find(note) + 1), std::string::npos) << "once: " << err;
+  EXPECT_EQ(r.reference, "none");
+  std::ifstream js(o.summary_json);
+  const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"reference\": \"none\""), std::string::npos) << text;
 }
 
 }  // namespace
