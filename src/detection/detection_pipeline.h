@@ -54,8 +54,11 @@ struct DetectorOptions {
   /// absorbed_min_likelihood (two legs, legs together, a torso; not a lone
   /// leg) are kept, apart from the detections (absorbedDetections()): one
   /// view cannot tell two legs of a person from two legs of a chair, so
-  /// the tracker pipeline uses them only where two sensors agree.
-  bool absorbed_shape = true;
+  /// the tracker pipeline uses them only where two sensors agree. Off by
+  /// default: in bench_tracker's hall (16 sensors, 50 m) it confirmed
+  /// false tracks (mean 9.3 -> 15.6 for 10 people) and cost ~7x the CPU;
+  /// make an empty-site reference instead.
+  bool absorbed_shape = false;
   double absorbed_free_m = 0.3;
   double absorbed_min_likelihood = 0.65;
   mapping::BackgroundOptions background;

@@ -124,28 +124,28 @@ TEST(StandingWholeWindow, TrackedWithTheEmptySiteReference) {
 }
 
 // Without a reference the whole-recording warm-up learns person 2 as
-// background; both sensors (west and east walls) see two legs there from
-// opposite sides, so the absorbed shape is a person by shape.
+// background. With absorbed_shape (off by default) both sensors (west and
+// east walls) see two legs there from opposite sides, so the absorbed shape
+// is a person by shape; by default the standing person is not tracked.
 TEST(StandingWholeWindow, TrackedWithoutAReferenceWhenTwoSidesSeeTheShape) {
   const Standing& s = standingScene();
   OfflineOptions o;
   o.quiet = true;
   o.progress = false;
   const site::Site site = site::loadSite(s.site_path);
+  const OfflineResult w = runOffline(site, [&] { return std::make_unique<VectorSource>(s.sim.scans); }, o);
+  EXPECT_EQ(w.reference, "none");
+  EXPECT_LT(recallPerPerson(s.sim, w)[2], 0.05) << "by default (no reference, no absorbed_shape)";
+  const std::string det_path = s.dir + "/absorbed.yaml";
+  std::ofstream(det_path) << "absorbed_shape: true\n";
+  o.detector_options_path = det_path;
   const OfflineResult r = runOffline(site, [&] { return std::make_unique<VectorSource>(s.sim.scans); }, o);
-  EXPECT_EQ(r.reference, "none");
   const auto recall = recallPerPerson(s.sim, r);
   EXPECT_GE(recall.at(2), 0.95) << "standing person";
   for (const auto& [id, v] : recall) EXPECT_GE(v, 0.95) << "person " << id;
   EXPECT_EQ(r.unique_tracks, 3);
-  // The shape path off: the standing person is never tracked (as before it).
-  const std::string det_path = s.dir + "/no_absorbed.yaml";
-  std::ofstream(det_path) << "absorbed_shape: false\n";
-  o.detector_options_path = det_path;
-  const OfflineResult w = runOffline(site, [&] { return std::make_unique<VectorSource>(s.sim.scans); }, o);
-  EXPECT_LT(recallPerPerson(s.sim, w)[2], 0.05);
-  std::cout << "standing person recall without a reference: " << recall.at(2) << " (shape path off: "
-            << recallPerPerson(s.sim, w)[2] << ")\n";
+  std::cout << "standing person recall without a reference: " << recall.at(2) << " with absorbed_shape, "
+            << recallPerPerson(s.sim, w)[2] << " without\n";
 }
 
 }  // namespace
