@@ -74,6 +74,7 @@ int runWebApp(const WebAppOptions& o) {
   g_stop = 0;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  std::signal(SIGPIPE, SIG_IGN);  // a browser gone mid-write is an error code, not the end
   const int64_t start_us = wallUtime();
   while (!g_stop) {
     const int64_t now = wallUtime();
