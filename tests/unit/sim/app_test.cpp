@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -28,7 +29,7 @@ TEST(SimApp, WritesLcmLogGroundTruthSiteDeterministically) {
   sim("--scenario crossing --run 3", base + "/a");
   sim("--scenario crossing --run 3", base + "/b");
   sim("--scenario crossing --run 3 --seed 5", base + "/c");
-  std::vector<std::string> files = {"scans.lcmlog", "gt_tracks.csv", "site.yaml", "world.yaml"};
+  std::vector<std::string> files = {"scans.lcmlog", "gt_tracks.csv", "site.yaml", "world.yaml", "empty_scans.lcmlog"};
 #ifdef LAFLECTOR_SIM_HAVE_BAG
   files.push_back("scans.bag");
 #endif
@@ -133,6 +134,52 @@ TEST(SimApp, BadArgumentsFailWithOneLine) {
   const auto r = testing::runCommand(testing::binDir() + "/laflector-sim --scenario nope --out " + dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("laflector-sim: unknown scenario 'nope'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("closepass"), std::string::npos) << r.output;
+}
+
+TEST(SimApp, TrajectoriesFromACsvAndClearErrors) {
+  const std::string dir = testing::makeTempDir("sim_traj");
+  {
+    std::ofstream f(dir + "/walk.csv");
+    f << "person_id,t,y,x\n";
+    for (int k = 0; k <= 20; ++k) f << "1," << 0.5 * k << ",2," << 0.5 * k << "\n" << "2," << 0.5 * k << ",4,1\n";
+  }
+  const std::string out = sim("--trajectories " + dir + "/walk.csv --sensors 2 --seed 4", dir + "/a");
+  EXPECT_NE(out.find("window 0.000,10.000 s (densest, 2.00 people at once on average), 2 people, 2 sensors, 300 scans, "
+                     "300 GT rows"),
+            std::string::npos)
+      << out;
+  for (const char* f : {"scans.lcmlog", "empty_scans.lcmlog", "gt_tracks.csv", "site.yaml", "world.yaml"})
+    EXPECT_FALSE(testing::readFile(dir + "/a/" + f).empty()) << f;
+  EXPECT_EQ(site::loadSite(dir + "/a/site.yaml").sensors.size(), 2u);
+  // The empty-site recording: 10 s, both sensors, no ground truth, before the scene.
+  lcm::LogFile log(dir + "/a/empty_scans.lcmlog", "r");
+  ASSERT_TRUE(log.good());
+  int scans = 0, gt = 0;
+  int64_t last = 0;
+  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+    (ev->channel == "GROUND_TRUTH" ? gt : scans)++;
+    last = ev->timestamp;
+  }
+  EXPECT_EQ(scans, 300);
+  EXPECT_EQ(gt, 0);
+  EXPECT_LT(last, 1700000000LL * 1000000);
+
+  auto fails = [&](const std::string& args, const std::string& message) {
+    const auto r = testing::runCommand(testing::binDir() + "/laflector-sim " + args + " --out " + dir + "/bad");
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+  };
+  fails("--trajectories " + dir + "/walk.csv --window 20,5", "nobody is present in it");
+  fails("--trajectories " + dir + "/walk.csv --window 5", "expected START,DUR");
+  fails("--trajectories " + dir + "/walk.csv --sensors 9", "--sensors");
+  fails("--trajectories " + dir + "/missing.csv", "cannot open the trajectory file");
+  fails("--scenario single --trajectories " + dir + "/walk.csv", "excludes");
+  fails("--window 1,2", "--trajectories");
+  {
+    std::ofstream(dir + "/bad.csv") << "t,person_id,x,y,z\n0,1,0,0,0\n";
+  }
+  fails("--trajectories " + dir + "/bad.csv", "unknown column 'z'");
 }
 
 }  // namespace
