@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <cmath>
+
 namespace laflector::assignment {
 
 namespace {
@@ -79,6 +81,30 @@ std::vector<int> solveFinite(const std::vector<double>& cost, int rows, int cols
   for (int j = 0; j < cols; ++j)
     if (col_to_row[j] >= 0) row_to_col[col_to_row[j]] = j;
   return row_to_col;
+}
+
+std::vector<int> solve(const std::vector<double>& cost, int rows, int cols) {
+  if (rows <= 0) return {};
+  std::vector<int> col(static_cast<std::size_t>(rows), -1);
+  if (cols <= 0) return col;
+  double c = 0.0;
+  bool any = false;
+  for (double x : cost)
+    if (std::isfinite(x)) {
+      c = std::max(c, std::abs(x));
+      any = true;
+    }
+  if (!any) return col;
+  c += 1.0;
+  const double forbidden = 2.0 * std::min(rows, cols) * c + 1.0;
+  std::vector<double> a(cost.size());
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = std::isfinite(cost[k]) ? cost[k] : forbidden;
+  col = solveFinite(a, rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    const int j = col[static_cast<std::size_t>(i)];
+    if (j >= 0 && !std::isfinite(cost[static_cast<std::size_t>(i) * cols + j])) col[static_cast<std::size_t>(i)] = -1;
+  }
+  return col;
 }
 
 }  // namespace laflector::assignment

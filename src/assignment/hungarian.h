@@ -3,8 +3,7 @@
 /// Kuhn-Munkres with potentials, shortest augmenting path form, O(n^2 m)).
 /// tracking::solveAssignment (association, Eigen costs, +inf = outside the
 /// gate) and eval::solveAssignment (metrics, row-major costs, inf/NaN =
-/// forbidden) are thin wrappers that turn forbidden pairs into a large finite
-/// cost, call this, and drop those pairs again.
+/// forbidden) only change the matrix's layout and call solve().
 
 #include <vector>
 
@@ -16,5 +15,14 @@ namespace laflector::assignment {
 /// rows <= cols every row gets a column). Deterministic: the same matrix gives
 /// the same answer, ties included.
 std::vector<int> solveFinite(const std::vector<double>& cost, int rows, int cols);
+
+/// Minimum-cost assignment where a non-finite cost (+inf, -inf, NaN) forbids
+/// the pair: the most allowed pairs first, then the least total cost among
+/// them (as py-motmetrics, and scipy with expensive edges). Forbidden pairs
+/// get the finite cost l = 2 r c + 1 (r = min(rows, cols), c = 1 + the largest
+/// |allowed cost|), so taking one never beats one more allowed pair, and are
+/// then dropped. Returns the column of each row, -1 for none. Deterministic,
+/// ties included (what the metrics' cross-checks need).
+std::vector<int> solve(const std::vector<double>& cost, int rows, int cols);
 
 }  // namespace laflector::assignment
