@@ -2,19 +2,15 @@
 
 #include <algorithm>
 
+#include "sensors/scan_hygiene.h"
+
 namespace laflector::sensors {
 namespace {
-
-std::string stripSlash(const std::string& t) {
-  std::size_t b = 0;
-  while (b < t.size() && t[b] == '/') ++b;
-  return t.substr(b);
-}
 
 bool isSelected(const std::vector<std::string>& selected, const std::string& topic) {
   if (selected.empty()) return true;
   for (const auto& s : selected)
-    if (stripSlash(s) == stripSlash(topic)) return true;
+    if (normalizeTopic(s) == normalizeTopic(topic)) return true;  // as SourceOptions::topics selects
   return false;
 }
 
