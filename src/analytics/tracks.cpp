@@ -8,36 +8,18 @@
 #include <limits>
 #include <sstream>
 
+#include "common/csv.h"
 #include "common/error.h"
 
 namespace laflector::analytics {
 namespace {
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur.push_back(c);
-    }
-  }
-  out.push_back(cur);
-  for (auto& f : out) {
-    const auto b = f.find_first_not_of(" \t");
-    const auto e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
-  }
-  return out;
-}
-
+/// A finite number (the CSV rules every reader shares: common/csv.h).
 bool parseDouble(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
+  const auto x = csv::parseNumber(s);
+  if (!x) return false;
+  v = *x;
+  return std::isfinite(v);
 }
 
 bool parseInt(const std::string& s, int64_t& v) {
@@ -117,7 +99,7 @@ TrackSet parseTracksCsv(std::istream& in, const std::string& where, SkipCounter*
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r" || line[0] == '#') continue;
-    const auto f = splitCsv(line);
+    const auto f = csv::splitLine(line);
     if (!header_checked) {
       header_checked = true;
       double probe = 0;

@@ -7,47 +7,20 @@
 #include <map>
 #include <optional>
 
+#include "common/csv.h"
 #include "common/error.h"
 
 namespace laflector::eval {
 namespace {
 
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r' || s[b] == '\n')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r' || s[e - 1] == '\n')) --e;
-  std::string t = s.substr(b, e - b);
-  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
-  return t;
-}
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-bool isBlankOrComment(const std::string& line) {
-  const std::string t = trim(line);
-  return t.empty() || t[0] == '#';
-}
+using csv::isBlankOrComment;
+using csv::splitLine;
 
 std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
 
 /// Parses a number; NaN and inf are accepted (the caller counts them as skips).
 double parseNumber(const std::string& field, const std::string& path, int line, const std::string& column) {
-  if (!field.empty()) {
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(field.c_str(), &end);
-    if (end != field.c_str() && *end == '\0') return v;
-  }
+  if (const auto v = csv::parseNumber(field)) return *v;
   throw InputError(where(path, line) + ": column '" + column + "': expected a number, got '" + field + "'");
 }
 
@@ -75,14 +48,14 @@ class HeaderCsv {
     while (std::getline(file_, line)) {
       ++line_no_;
       if (isBlankOrComment(line)) continue;
-      const auto names = splitFields(line);
+      const auto names = splitLine(line);
       for (std::size_t i = 0; i < names.size(); ++i) columns_.emplace(names[i], i);
       for (const auto& r : required) {
         if (!columns_.count(r)) {
           std::string req;
           for (const auto& q : required) req += (req.empty() ? "" : ",") + q;
           throw InputError(where(path_, line_no_) + ": " + what + " header lacks column '" + r +
-                           "' (expected at least " + req + ", got '" + trim(line) + "')");
+                           "' (expected at least " + req + ", got '" + csv::trimField(line) + "')");
         }
       }
       return;
@@ -98,7 +71,7 @@ class HeaderCsv {
     while (std::getline(file_, line)) {
       ++line_no_;
       if (isBlankOrComment(line)) continue;
-      fields_ = splitFields(line);
+      fields_ = splitLine(line);
       return true;
     }
     return false;
@@ -205,7 +178,7 @@ ReadResult<LabelSample> readLabelsCsv(const std::string& path) {
   while (std::getline(f, line)) {
     ++line_no;
     if (isBlankOrComment(line)) continue;
-    const auto fields = splitFields(line);
+    const auto fields = splitLine(line);
     const auto stamp = parseInt64(fields[0]);
     if (!stamp) {
       if (first) {  // a header row
