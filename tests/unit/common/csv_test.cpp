@@ -32,7 +32,8 @@ TEST(Csv, NumbersAreWholeFields) {
   EXPECT_FALSE(parseNumber(""));
   EXPECT_FALSE(parseNumber("1.5x"));
   EXPECT_FALSE(parseNumber("x"));
-  EXPECT_FALSE(parseNumber(" 1"));  // fields come trimmed: anything else is not a number
+  EXPECT_EQ(parseNumber(" 1"), 1.0);  // strtod skips leading blanks (as both readers did)
+  EXPECT_FALSE(parseNumber("1 "));
 }
 
 }  // namespace
