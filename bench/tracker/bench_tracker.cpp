@@ -128,6 +128,7 @@ int64_t procStatusKb(const char* key) {
 
 int64_t g_process_peak_kb = 0;
 bool g_digest = false;  // --digest (costs time inside the measured update)
+bool g_no_evidence = false;  // --no-evidence: without the site's evidence grid (its cost)
 
 // Resets VmHWM to the current RSS (Linux >= 4.0), so each configuration's peak
 // is its own; the process peak is kept aside.
@@ -187,7 +188,9 @@ Row runOne(int sensors, int people, bool particle, double duration_s, double lea
     tracker_app::OfflineOptions oo;
     oo.model = particle ? "particle" : "kalman";
     oo.reorder_window_s = 0.0;
-    tracker_app::TrackerPipeline pipe(sim_out.site, tracker_app::loadPipelineOptions(oo));
+    tracker_app::PipelineOptions popt = tracker_app::loadPipelineOptions(oo);
+    if (g_no_evidence) popt.detector.evidence.enabled = false;
+    tracker_app::TrackerPipeline pipe(sim_out.site, popt);
     int64_t confirmed_sum = 0, confirmed_n = 0;
     bool measuring = false;
     uint64_t digest = 1469598103934665603ULL;  // FNV-1a of every tracks_t: same figure = same output
@@ -293,6 +296,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "scene seed");
   app.add_option("--range", g_range_max_m, "sensors' range_max [m] (below ~45 m far walls and corners lie at the range limit)");
   app.add_option("--cpu", cpu, "pin to this CPU (-1: no pinning)");
+  app.add_flag("--no-evidence", g_no_evidence, "without the site's evidence grid (to measure its cost)");
   app.add_flag("--digest", g_digest, "print a digest of every configuration's TRACKS output (to check that an "
                "optimisation changes no result; slows the timed updates)");
   CLI11_PARSE(app, argc, argv);

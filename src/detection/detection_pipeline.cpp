@@ -34,6 +34,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
   o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
   if (auto b = m.map("background")) o.background = mapping::BackgroundOptions::fromMap(*b);
+  if (auto e = m.map("evidence")) o.evidence = mapping::EvidenceGridOptions::fromMap(*e);
   if (auto c = m.map("cluster")) {
     ClusterOptions& x = o.cluster;
     x.split_base_m = c->get<double>("split_base_m", x.split_base_m);
@@ -91,6 +92,7 @@ void DetectorOptions::validate(const std::string& where) const {
   if (!(absorbed_free_m > 0.0) || !(absorbed_min_likelihood >= 0.0 && absorbed_min_likelihood <= 1.0))
     throw ConfigError(where + ": absorbed_free_m must be > 0 and absorbed_min_likelihood in [0, 1]");
   background.validate(where + ": background");
+  evidence.validate(where);
   cluster.validate(where + ": cluster");
   heuristic.validate(where + ": heuristic");
   learned.validate(where);
@@ -176,6 +178,11 @@ void DetectionPipeline::setStaticMap(std::shared_ptr<const mapping::StaticMap> m
   T_site_sensor_ = T_site_sensor;
 }
 
+void DetectionPipeline::setEvidence(const mapping::EvidenceGrid* grid, const geometry::Pose2& T_site_sensor) {
+  evidence_ = grid;
+  T_evidence_sensor_ = T_site_sensor;
+}
+
 SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
   const std::size_t n = scan.size();
   moving_.assign(n, 0);
@@ -223,6 +230,10 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
     if (states_[i] != mapping::BeamState::kForeground) continue;
     if (scan.ranges_m[i] > range_limit) {
       states_[i] = mapping::BeamState::kBackground;  // at the range limit: flicker, not a person
+      continue;
+    }
+    if (evidence_ && !(reference_ && off_ref_[i]) && evidence_->isStatic(T_evidence_sensor_ * scan.point(i))) {
+      states_[i] = mapping::BeamState::kBackground;  // a surface that is always there
       continue;
     }
     if (map_ && !(reference_ && off_ref_[i])) {

@@ -17,6 +17,7 @@
 #include "detection/person_detector.h"
 #include "geometry/pose2.h"
 #include "mapping/background_model.h"
+#include "mapping/evidence_grid.h"
 #include "mapping/static_map.h"
 #include "sensors/scan.h"
 #include "site/site.h"
@@ -62,6 +63,10 @@ struct DetectorOptions {
   double absorbed_free_m = 0.3;
   double absorbed_min_likelihood = 0.65;
   mapping::BackgroundOptions background;
+  /// The site's evidence grid (mapping/evidence_grid.h), kept by the
+  /// tracker pipeline from every sensor: returns on static structure are
+  /// never moving points.
+  mapping::EvidenceGridOptions evidence;
   ClusterOptions cluster;
   HeuristicOptions heuristic;
   /// Learned detectors: model file (empty = the shipped one) and min_score.
@@ -71,7 +76,7 @@ struct DetectorOptions {
 
   /// Keys: detector, use_background, learn_online, map_require_free,
   /// range_limit_margin_m, range_limit_margin_rel, model,
-  /// min_score, leg_centre_offset_m, background: {...}, cluster: {...}, heuristic: {...},
+  /// min_score, leg_centre_offset_m, background: {...}, evidence: {...}, cluster: {...}, heuristic: {...},
   /// cnn: {..., image: {...}}; every key optional, unknown keys are a
   /// ConfigError naming the key and file. A relative `model` path is taken
   /// relative to the YAML file's folder.
@@ -107,6 +112,12 @@ class DetectionPipeline {
   /// T_site_sensor places this sensor in it. nullptr removes it.
   void setStaticMap(std::shared_ptr<const mapping::StaticMap> map, const geometry::Pose2& T_site_sensor);
   const mapping::StaticMap* staticMap() const { return map_.get(); }
+
+  /// Uses the site's evidence grid (not owned; must outlive this pipeline, or
+  /// be removed with nullptr): returns on cells it holds as static structure
+  /// are never moving points, however the per-beam background sees them.
+  void setEvidence(const mapping::EvidenceGrid* grid, const geometry::Pose2& T_site_sensor);
+  const mapping::EvidenceGrid* evidence() const { return evidence_; }
 
   /// Replaces the person detector built from options().detector (a detector
   /// made outside, e.g. with its own model); nullptr is ignored.
@@ -146,6 +157,8 @@ class DetectionPipeline {
   std::vector<uint8_t> absorbed_;
   std::vector<Detection> absorbed_detections_;
   geometry::Pose2 T_site_sensor_;
+  const mapping::EvidenceGrid* evidence_ = nullptr;
+  geometry::Pose2 T_evidence_sensor_;
   std::vector<mapping::BeamState> states_;
   std::vector<uint8_t> moving_;
   std::vector<int> moving_beams_;

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
+#include "mapping/grid_ray.h"
 
 namespace laflector::mapping {
 
@@ -43,41 +44,10 @@ struct StaticMap::Impl {
   }
   Eigen::Vector2d centre(int cx, int cy) const { return {x_min + (cx + 0.5) * res, y_min + (cy + 0.5) * res}; }
 
-  /// Visits the cells the segment a->b crosses (Amanatides-Woo), in order,
-  /// with the distance from a at which the ray enters each; stops when fn
-  /// returns false.
+  /// Visits the cells the segment a->b crosses (mapping/grid_ray.h).
   template <typename Fn>
   void traverse(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Fn&& fn) const {
-    const Eigen::Vector2d d = b - a;
-    const double len = d.norm();
-    double gx = (a.x() - x_min) / res, gy = (a.y() - y_min) / res;
-    int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
-    if (len < 1e-12) {
-      fn(cx, cy, 0.0);
-      return;
-    }
-    const Eigen::Vector2d u = d / len;
-    const int sx = u.x() > 0 ? 1 : -1, sy = u.y() > 0 ? 1 : -1;
-    const double inf = std::numeric_limits<double>::infinity();
-    const double tdx = u.x() != 0 ? res / std::abs(u.x()) : inf;
-    const double tdy = u.y() != 0 ? res / std::abs(u.y()) : inf;
-    double tmx = u.x() != 0 ? ((sx > 0 ? (cx + 1 - gx) : (gx - cx)) * res) / std::abs(u.x()) : inf;
-    double tmy = u.y() != 0 ? ((sy > 0 ? (cy + 1 - gy) : (gy - cy)) * res) / std::abs(u.y()) : inf;
-    double t = 0.0;
-    const int max_steps = 4 * (nx + ny) + 8;
-    for (int k = 0; k < max_steps; ++k) {
-      if (!fn(cx, cy, t)) return;
-      if (tmx < tmy) {
-        t = tmx;
-        tmx += tdx;
-        cx += sx;
-      } else {
-        t = tmy;
-        tmy += tdy;
-        cy += sy;
-      }
-      if (t > len) return;
-    }
+    traverseGrid(x_min, y_min, res, nx, ny, a, b, std::forward<Fn>(fn));
   }
 
   void toMrpt(mrpt::maps::COccupancyGridMap2D& g) const {

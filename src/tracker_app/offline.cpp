@@ -53,39 +53,64 @@ struct ConfirmedRow {
   Eigen::Vector2d p;
 };
 
-// Longest continuous stay of one confirmed track on static structure.
-void staticStructureCheck(const TrackerPipeline& pipe, const std::vector<ConfirmedRow>& rows, OfflineResult& r) {
-  const auto poses = site::sensorPoses(pipe.site());
+// Whether a confirmed row sits on a learnt background surface (within
+// kStaticMarginM along a sensor's beam; the measure before the evidence grid).
+bool onBackgroundSurface(const TrackerPipeline& pipe, const std::vector<geometry::Pose2>& poses,
+                         const Eigen::Vector2d& p_site) {
+  for (std::size_t s = 0; s < poses.size(); ++s) {
+    const auto* det = pipe.detector(static_cast<int>(s));
+    const auto* bg = det ? det->background() : nullptr;
+    if (!bg) continue;
+    const Eigen::Vector2d p = poses[s].inverse() * p_site;
+    const int b = beamTowards(*bg, p);
+    if (b < 0) continue;
+    const double rng = p.norm();
+    for (int k = std::max(0, b - 1); k <= std::min(static_cast<int>(bg->beams()) - 1, b + 1); ++k)
+      for (float bgr : bg->backgroundRanges(static_cast<std::size_t>(k)))
+        if (std::isfinite(bgr) && std::abs(rng - bgr) < kStaticMarginM) return true;
+  }
+  return false;
+}
+
+struct Stay {
+  double s = 0;
+  int64_t track = -1;
+  double from_s = 0;
+  Eigen::Vector2d at{0, 0};
+};
+
+// Longest continuous stay of one confirmed track where `on` holds.
+template <typename On>
+Stay longestStay(const std::vector<ConfirmedRow>& rows, On&& on) {
+  Stay best;
   std::map<int64_t, std::pair<int64_t, int64_t>> run;  // id -> (start, last) of the current run
   for (const auto& row : rows) {
-    bool on_static = false;
-    for (std::size_t s = 0; s < poses.size() && !on_static; ++s) {
-      const auto* det = pipe.detector(static_cast<int>(s));
-      const auto* bg = det ? det->background() : nullptr;
-      if (!bg) continue;
-      const Eigen::Vector2d p = poses[s].inverse() * row.p;
-      const int b = beamTowards(*bg, p);
-      if (b < 0) continue;
-      const double rng = p.norm();
-      for (int k = std::max(0, b - 1); k <= std::min(static_cast<int>(bg->beams()) - 1, b + 1); ++k)
-        for (float bgr : bg->backgroundRanges(static_cast<std::size_t>(k)))
-          if (std::isfinite(bgr) && std::abs(rng - bgr) < kStaticMarginM) on_static = true;
-    }
     auto it = run.find(row.id);
-    if (!on_static) {
+    if (!on(row.p)) {
       if (it != run.end()) run.erase(it);
       continue;
     }
     if (it == run.end()) it = run.emplace(row.id, std::make_pair(row.stamp_ns, row.stamp_ns)).first;
     it->second.second = row.stamp_ns;
     const double d = nsToSeconds(it->second.second - it->second.first);
-    if (d > r.max_on_static_s) {
-      r.max_on_static_s = d;
-      r.max_on_static_track = row.id;
-      r.max_on_static_from_s = nsToSeconds(it->second.first);
-      r.max_on_static_at_m = row.p;
-    }
+    if (d > best.s) best = {d, row.id, nsToSeconds(it->second.first), row.p};
   }
+  return best;
+}
+
+// Static structure is what the site's evidence grid holds as static (by the
+// end of the run); the stay on learnt background surfaces is kept beside it.
+void staticStructureCheck(const TrackerPipeline& pipe, const mapping::EvidenceGrid& grid,
+                          const std::vector<ConfirmedRow>& rows, OfflineResult& r) {
+  const Stay st = longestStay(rows, [&](const Eigen::Vector2d& p) { return grid.isStatic(p); });
+  r.max_on_static_s = st.s;
+  r.max_on_static_track = st.track;
+  r.max_on_static_from_s = st.from_s;
+  r.max_on_static_at_m = st.at;
+  const auto poses = site::sensorPoses(pipe.site());
+  r.max_on_background_s =
+      longestStay(rows, [&](const Eigen::Vector2d& p) { return onBackgroundSurface(pipe, poses, p); }).s;
+  r.evidence_static_cells = grid.staticCells();
 }
 
 }  // namespace
@@ -141,6 +166,20 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   sensors::SiteResolver resolver(site, *source, o.topics);
   if (!resolver.note().empty() && !o.quiet) std::cerr << "laflector-tracker: " << resolver.note() << "\n";
   auto sensorOf = [&](const sensors::Scan& scan) { return resolver.sensorFor(scan); };
+  // Static structure is measured against the evidence grid: the pipeline's,
+  // or (evidence off for tracking) one kept here from the same scans.
+  std::unique_ptr<mapping::EvidenceGrid> own_grid;
+  if (!pipe.evidence()) {
+    mapping::EvidenceGridOptions eo = popt.detector.evidence;
+    eo.enabled = true;
+    own_grid = std::make_unique<mapping::EvidenceGrid>(eo);
+  }
+  const auto poses = site::sensorPoses(site);
+  auto measureScan = [&](int s, const sensors::Scan& sc) {
+    if (!own_grid || !sensors::checkScan(sc).empty()) return;
+    const auto* det = pipe.detector(s);
+    own_grid->insertScan(s, sc, poses[s], det ? det->background() : nullptr);
+  };
   sensors::Scan scan;
   // Warm-up pass: backgrounds from the start of the recording.
   if (o.warmup_s > 0.0 && popt.detector.use_background) {
@@ -151,7 +190,10 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       first = false;
       if (std::isfinite(o.warmup_s) && scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
       const int s = sensorOf(scan);
-      if (s >= 0) pipe.warmUp(s, scan);
+      if (s >= 0) {
+        pipe.warmUp(s, scan);
+        measureScan(s, scan);
+      }
     }
     source = open();
   }
@@ -172,6 +214,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     first_ns = std::min(first_ns, scan.stamp_ns);
     last_ns = std::max(last_ns, scan.stamp_ns);
     pipe.addScan(s, scan);
+    measureScan(s, scan);
     const double f = source->progress();
     if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
   }
@@ -181,6 +224,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
 
   r.updates = pipe.updates();
   r.unique_tracks = pipe.tracker().stats().confirmed_ever;
+  r.static_support_lost = pipe.tracker().stats().static_support_lost;
   r.duration_s = any ? nsToSeconds(last_ns - first_ns) : 0.0;
   r.first_stamp_s = nsToSeconds(first_ns);
   for (std::size_t i = 0; i < site.sensors.size(); ++i) {
@@ -200,8 +244,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   }
   if (const BumpGuard* g = pipe.bumpGuard()) r.bump_events = g->events();
   r.rows = static_cast<int64_t>(r.track_rows.size());
-  staticStructureCheck(pipe, confirmed_rows, r);
-  const auto poses = site::sensorPoses(site);
+  staticStructureCheck(pipe, own_grid ? *own_grid : *pipe.evidence(), confirmed_rows, r);
   for (std::size_t s = 0; s < site.sensors.size(); ++s) {
     const auto* det = pipe.detector(static_cast<int>(s));
     const auto* bg = det ? det->background() : nullptr;
@@ -249,6 +292,9 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"max_on_static_track\": " << r.max_on_static_track << ",\n"
     << "  \"max_on_static_from_s\": " << r.max_on_static_from_s << ",\n"
     << "  \"max_on_static_at_m\": [" << r.max_on_static_at_m.x() << ", " << r.max_on_static_at_m.y() << "],\n"
+    << "  \"max_on_background_s\": " << r.max_on_background_s << ",\n"
+    << "  \"evidence_static_cells\": " << r.evidence_static_cells << ",\n"
+    << "  \"static_support_lost\": " << r.static_support_lost << ",\n"
     << "  \"input\": \"" << jsonEscape(o.input) << "\",\n"
     << "  \"site\": \"" << jsonEscape(o.site_path) << "\",\n"
     << "  \"model\": \"" << tracking::motionModelName(p.tracker.motion.model) << "\",\n"

@@ -73,13 +73,18 @@ struct OfflineResult {
   double wall_s = 0;
   double duration_s = 0;       ///< first to last scan stamp
   double first_stamp_s = 0;
-  /// Longest time one confirmed track spent on static structure (within
-  /// static_margin_m of a learnt background surface along a sensor's beam,
-  /// judged with the backgrounds learnt by the end of the run) [s].
+  /// Longest time one confirmed track spent on static structure: cells the
+  /// site's evidence grid holds as static by the end of the run
+  /// (mapping/evidence_grid.h) [s].
   double max_on_static_s = 0;
   int64_t max_on_static_track = -1;      ///< its id (-1: none)
   double max_on_static_from_s = 0;       ///< when that stay started (stamp clock) [s]
   Eigen::Vector2d max_on_static_at_m{0, 0};  ///< where it ended (site frame) [m]
+  /// The measure before the evidence grid: longest stay within 0.12 m of a
+  /// learnt background surface along a sensor's beam [s].
+  double max_on_background_s = 0;
+  int64_t evidence_static_cells = 0;     ///< static cells of the evidence grid at the end
+  int64_t static_support_lost = 0;       ///< tracks deleted for sitting on static structure
   std::vector<SensorSummary> sensors;
   /// Where the empty-site reference came from, or "none".
   std::string reference = "none";

@@ -21,6 +21,21 @@ struct Item {
   std::shared_ptr<const std::vector<uint8_t>> person_beams;  // may be null
 };
 
+namespace {
+
+/// The tracker's view of the evidence grid.
+class EvidenceView : public tracking::StaticEvidence {
+ public:
+  explicit EvidenceView(const mapping::EvidenceGrid& g) : g_(g) {}
+  bool isStatic(const Eigen::Vector2d& p) const override { return g_.isStatic(p); }
+  bool seenFree(const Eigen::Vector2d& p) const override { return g_.seenFree(p); }
+
+ private:
+  const mapping::EvidenceGrid& g_;
+};
+
+}  // namespace
+
 struct TrackerPipeline::Impl {
   explicit Impl(int64_t window_ns, SkipCounter* skips) : buffer(window_ns, skips) {}
   fusion::ReorderBuffer<Item> buffer;
@@ -68,6 +83,11 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
       reference_source_ = source;
     }
   }
+  if (options_.detector.evidence.enabled) {
+    evidence_ = std::make_unique<mapping::EvidenceGrid>(options_.detector.evidence);
+    evidence_view_ = std::make_unique<EvidenceView>(*evidence_);
+    tracker_.setStaticEvidence(evidence_view_.get());
+  }
   if (options_.bump_check)
     bump_ = std::make_unique<BumpGuard>(
         site_, options_.bump, bumpReferenceDir(site_, options_.bump_reference_dir, options_.background_dir));
@@ -90,7 +110,14 @@ std::unique_ptr<detection::DetectionPipeline> TrackerPipeline::newDetector(int s
   const site::SensorConfig& cfg = site_.sensors[sensor];
   auto det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
   if (references_[static_cast<std::size_t>(sensor)]) det->setReference(references_[static_cast<std::size_t>(sensor)]);
+  if (evidence_) det->setEvidence(evidence_.get(), cfg.poseOrIdentity());
   return det;
+}
+
+void TrackerPipeline::addEvidence(int sensor, const sensors::Scan& scan) {
+  if (!evidence_) return;
+  const auto& det = detectors_[sensor];
+  evidence_->insertScan(sensor, scan, site_.sensors[sensor].poseOrIdentity(), det ? det->background() : nullptr);
 }
 
 std::string TrackerPipeline::referenceNote() const {
@@ -133,6 +160,7 @@ void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
   if (!det.background()) return;
   try {
     const auto dets = det.process(scan);
+    addEvidence(sensor, scan);
     // Clutter counts from 3 s on: people standing at the very start walk
     // off soon; clutter stays.
     if (warmup_first_ns_.empty()) warmup_first_ns_.assign(site_.sensors.size(), -1);
@@ -197,6 +225,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   detection::SensorDetections dets;
   try {
     dets = det->process(scan);
+    addEvidence(sensor, scan);
   } catch (const InputError& e) {
     // The scan geometry changed (a sensor replaced or reconfigured): start a
     // fresh background for it rather than stop tracking.

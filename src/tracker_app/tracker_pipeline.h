@@ -14,6 +14,7 @@
 #include "detection/detection.h"
 #include "detection/detection_pipeline.h"
 #include "fusion/visibility_oracles.h"
+#include "mapping/evidence_grid.h"
 #include "sensors/scan.h"
 #include "site/site.h"
 #include "tracking/tracker.h"
@@ -115,6 +116,9 @@ class TrackerPipeline {
   /// Detection front end of sensor i (its background), nullptr if none yet.
   const detection::DetectionPipeline* detector(int sensor) const;
   const SkipCounter& skips() const { return skips_; }
+  /// The site's evidence grid (every sensor's scans, site frame), nullptr
+  /// when detector.evidence.enabled is false.
+  const mapping::EvidenceGrid* evidence() const { return evidence_.get(); }
   std::size_t pending() const;
   /// The empty-site reference file of a sensor ("" without one).
   const std::string& referencePath(int sensor) const { return reference_paths_[static_cast<std::size_t>(sensor)]; }
@@ -131,6 +135,8 @@ class TrackerPipeline {
   /// A fresh detector (no background) for sensor `sensor` with the pipeline's options.
   std::unique_ptr<detection::DetectionPipeline> newDetector(int sensor) const;
   void runReleased(std::vector<Item>&& items);
+  /// Adds a scan of `sensor` (already processed by its detector) to the evidence grid.
+  void addEvidence(int sensor, const sensors::Scan& scan);
   site::Site site_;
   PipelineOptions options_;
   SkipCounter skips_;
@@ -139,6 +145,8 @@ class TrackerPipeline {
   std::vector<char> has_scans_;
   std::unique_ptr<fusion::ScanVisibility> visibility_;
   tracking::ClutterMap clutter_;
+  std::unique_ptr<mapping::EvidenceGrid> evidence_;
+  std::unique_ptr<tracking::StaticEvidence> evidence_view_;  ///< the tracker's view of evidence_
   std::vector<int64_t> warmup_first_ns_;
   tracking::Tracker tracker_;
   std::unique_ptr<Impl> impl_;

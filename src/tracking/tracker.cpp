@@ -42,8 +42,9 @@ struct Track {
   double seen_speed_mps = 0.0;      // speed after the last hit
   Eigen::Vector2d birth_m{0, 0};    // where it was born
   double travel_m = 0.0;            // farthest it has been from there
-  bool on_clutter = false;          // born on static clutter: must move to be confirmed
+  bool on_clutter = false;          // born on static clutter (or never-seen-free space): must move to be confirmed
   bool by_shape = false;            // fed by a person-by-shape detection (Measurement::by_shape)
+  int static_hits = 0;              // consecutive hits on static structure (evidence grid)
   std::vector<int64_t> seen_by_ns;  // per sensor, last time it saw this track
 
   bool established() const { return state == TrackState::kConfirmed || state == TrackState::kCoasting; }
@@ -55,6 +56,7 @@ struct Tracker::Impl {
   TrackerOptions opt;
   const VisibilityOracle* oracle = nullptr;
   const ClutterMap* clutter = nullptr;
+  const StaticEvidence* evidence = nullptr;
   std::vector<Track> tracks;
   std::vector<TrackView> last_deleted;
   TrackerStats stats;
@@ -159,6 +161,10 @@ struct Tracker::Impl {
     t.seen_speed_mps = t.filter->mean().tail<2>().norm();
     t.travel_m = std::max(t.travel_m, (t.filter->mean().head<2>() - t.birth_m).norm());
     t.by_shape = t.by_shape || m.by_shape;
+    // A person by shape on a cell the grid holds static is not a surface
+    // (they stood there long enough to look like one).
+    if (evidence && opt.lifecycle.static_support_hits > 0)
+      t.static_hits = !m.by_shape && evidence->isStatic(m.z_m) ? t.static_hits + 1 : 0;
     if (m.sensor >= 0 && m.sensor < kMaxSensors) {
       if (static_cast<int>(t.seen_by_ns.size()) <= m.sensor) t.seen_by_ns.resize(m.sensor + 1, -1);
       t.seen_by_ns[m.sensor] = stamp;
@@ -184,8 +190,11 @@ struct Tracker::Impl {
       t.last_seen_ns = t_ns;
       t.birth_m = ms[j].z_m;
       t.by_shape = ms[j].by_shape;
-      // A person by shape is no clutter of the site's.
+      // A person by shape is no clutter of the site's, and needs no motion
+      // where space was never seen free.
       t.on_clutter = !t.by_shape && clutter && clutter->isClutter(ms[j].z_m);
+      if (!t.by_shape && evidence && L.unseen_free_needs_motion && !evidence->seenFree(ms[j].z_m)) t.on_clutter = true;
+      if (!t.by_shape && evidence && L.static_support_hits > 0 && evidence->isStatic(ms[j].z_m)) t.static_hits = 1;
       t.hits = 1;
       if (ms[j].sensor >= 0 && ms[j].sensor < kMaxSensors) {
         t.seen_by_ns.assign(ms[j].sensor + 1, -1);
@@ -315,8 +324,10 @@ struct Tracker::Impl {
       bool remove = false;
       if (t.state == TrackState::kTentative) {
         const bool enough_hits = t.hits >= L.confirm_hits;
+        // Every hit so far on static structure: a surface, never a person.
+        const bool on_structure = L.static_support_hits > 0 && t.static_hits >= t.hits && !t.by_shape;
         if (enough_hits && age >= L.confirm_min_age_s &&
-            (!t.on_clutter || t.by_shape || t.travel_m >= L.confirm_min_travel_m)) {
+            (!t.on_clutter || t.by_shape || t.travel_m >= L.confirm_min_travel_m) && !on_structure) {
           t.state = TrackState::kConfirmed;
           ++stats.confirmed_ever;
         } else if ((!enough_hits && age > L.tentative_timeout_s) || unseen > L.tentative_max_unseen_s) {
@@ -337,6 +348,10 @@ struct Tracker::Impl {
         } else if (pos_sigma > L.max_position_sigma_m) {
           remove = true;
         }
+      }
+      if (!remove && L.static_support_hits > 0 && t.static_hits >= L.static_support_hits) {
+        remove = true;  // fed only by a surface that is always there
+        if (t.established()) ++stats.static_support_lost;
       }
       if (remove) t.state = TrackState::kDeleted;
     }
@@ -418,5 +433,6 @@ int64_t Tracker::nowNs() const { return impl_->now_ns; }
 const TrackerOptions& Tracker::options() const { return impl_->opt; }
 void Tracker::setOracle(const VisibilityOracle* oracle) { impl_->oracle = oracle; }
 void Tracker::setClutterMap(const ClutterMap* clutter) { impl_->clutter = clutter; }
+void Tracker::setStaticEvidence(const StaticEvidence* evidence) { impl_->evidence = evidence; }
 
 }  // namespace laflector::tracking

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "tracking/clutter_map.h"
+#include "tracking/static_evidence.h"
 #include "tracking/track_filter.h"
 #include "tracking/tracker_options.h"
 #include "tracking/visibility.h"
@@ -76,6 +77,7 @@ struct TrackerStats {
   int64_t duplicates_removed = 0;
   int64_t stale_batches = 0;       ///< batches older than the tracker's clock (applied at dt = 0)
   int64_t max_concurrent_confirmed = 0;
+  int64_t static_support_lost = 0; ///< tracks deleted: their detections sat on static structure
 };
 
 class Tracker {
@@ -103,6 +105,11 @@ class Tracker {
   /// Static clutter (not owned; may be null): tracks born on it must travel
   /// lifecycle.confirm_min_travel_m before they are confirmed.
   void setClutterMap(const ClutterMap* clutter);
+  /// The site's evidence grid (not owned; may be null): tracks fed only by
+  /// detections on static structure lose their support
+  /// (lifecycle.static_support_hits), tracks born in space never seen free
+  /// must move before they are confirmed (lifecycle.unseen_free_needs_motion).
+  void setStaticEvidence(const StaticEvidence* evidence);
 
  private:
   struct Impl;

@@ -83,7 +83,10 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.birth_exclusion_m = m->get("birth_exclusion_m", l.birth_exclusion_m);
     l.beside_distance_m = m->get("beside_distance_m", l.beside_distance_m);
     l.beside_confirm_likelihood = m->get("beside_confirm_likelihood", l.beside_confirm_likelihood);
+    l.static_support_hits = m->get("static_support_hits", l.static_support_hits);
+    l.unseen_free_needs_motion = m->get("unseen_free_needs_motion", l.unseen_free_needs_motion);
     m->finish();
+    if (l.static_support_hits < 0) throw ConfigError(m->where() + ": static_support_hits must be >= 0");
     if (l.confirm_hits < 1) throw ConfigError(m->where() + ": confirm_hits must be >= 1");
     nonNegative(l.confirm_min_age_s, "confirm_min_age_s", m->where());
     positive(l.tentative_timeout_s, "tentative_timeout_s", m->where());
@@ -146,7 +149,9 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  duplicate_time_s: " << l.duplicate_time_s << "\n"
     << "  birth_exclusion_m: " << l.birth_exclusion_m << "\n"
     << "  beside_distance_m: " << l.beside_distance_m << "\n"
-    << "  beside_confirm_likelihood: " << l.beside_confirm_likelihood << "\n";
+    << "  beside_confirm_likelihood: " << l.beside_confirm_likelihood << "\n"
+    << "  static_support_hits: " << l.static_support_hits << "\n"
+    << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n";
   return s.str();
 }
 

@@ -95,6 +95,17 @@ struct LifecycleOptions {
   double beside_distance_m = 0.5;
   /// The heuristic detector's lone legs score at most single_leg_factor (0.6).
   double beside_confirm_likelihood = 0.65;
+  /// With the site's evidence grid (Tracker::setStaticEvidence): a track
+  /// whose last static_support_hits detections all lay on static structure
+  /// (a surface that is always there) loses its support and is deleted: it
+  /// is a wall, not a person; a tentative track whose every detection lay on
+  /// static structure is never confirmed (0 = both off). A person standing still is not
+  /// static structure: their cells were seen free before they came.
+  int static_support_hits = 6;
+  /// With the evidence grid: a track born where space was never seen free
+  /// is confirmed only once it has moved confirm_min_travel_m (motion
+  /// evidence), as a track born on clutter.
+  bool unseen_free_needs_motion = true;
 };
 
 struct TrackerOptions {

@@ -75,6 +75,7 @@ TEST(TrackerCliTest, CountingExamplesUniqueTracksMatchLabels) {
 }
 
 TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {
+  // Every static-sensor ROS 1 recording, development and validation.
   const char* bags[] = {"ros1/stationary_legs_2to4_people.bag", "ros1/stationary_populated_1.bag",
                         "ros1/stationary_populated_2.bag", "ros1/stationary_populated_3.bag",
                         "ros1/corridor_sick_walkers.bag"};
@@ -90,11 +91,14 @@ TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {
     std::cout << b << ": " << jsonNumber(r.summary, "unique_tracks") << " tracks, longest on static structure " << s
               << " s, " << jsonNumber(r.summary, "scans") << " scans in " << jsonNumber(r.summary, "wall_s") << " s\n";
     EXPECT_GE(s, 0.0);
-    // Issue 5 asks < 1 s. stationary_legs' far wall has a dark patch at
-    // 5.4 m (range max 5.6 m) that returns every other scan: it held a
-    // track for 35 s (2.1 s of it within 0.12 m of the background) until
-    // the background model learnt flickering wall patches (0.60 s now).
+    // Issue 13: no confirmed track on static structure for more than 1 s,
+    // measured against the site's evidence grid (the cells it holds as
+    // static by the end of the run). Before the grid was used for tracking,
+    // the same measure gave 61.1 s (stationary_legs: a track held on a wall
+    // at (3.65, 3.95)), 2.40 / 2.13 / 2.26 s (populated_1/2/3, a wall at
+    // (-1.4, 2.6)); with it 0.10 / 0.13 / 0.26 / 0.13 s.
     EXPECT_LT(s, 1.0) << b;
+    EXPECT_GT(jsonNumber(r.summary, "evidence_static_cells"), 50) << b << ": the evidence grid holds the walls";
     EXPECT_GT(jsonNumber(r.summary, "unique_tracks"), 0) << b;
   }
   if (ran == 0) GTEST_SKIP() << "no ROS 1 recordings";

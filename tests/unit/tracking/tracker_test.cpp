@@ -282,5 +282,65 @@ TEST(TrackerTest, ParticleFilterTracksLikeTheKalmanFilter) {
   ASSERT_EQ(tr.confirmedTracks().size(), 2u);
 }
 
+/// Static structure: x >= 5 (a wall); seen free: y < 3.
+class HalfPlaneEvidence : public StaticEvidence {
+ public:
+  bool isStatic(const Eigen::Vector2d& p) const override { return p.x() >= 5.0; }
+  bool seenFree(const Eigen::Vector2d& p) const override { return p.y() < 3.0; }
+};
+
+TEST(TrackerTest, DetectionsOnStaticStructureNeverConfirmATrack) {
+  TrackerOptions opt;
+  HalfPlaneEvidence ev;
+  Tracker tr(opt);
+  tr.setStaticEvidence(&ev);
+  for (int k = 0; k < 50; ++k) tr.update(batch(k * 100 * kMs, {{5.5, 0.0}}));
+  EXPECT_EQ(tr.stats().confirmed_ever, 0);
+  // Without the evidence the same detections give a confirmed track.
+  Tracker plain(opt);
+  for (int k = 0; k < 50; ++k) plain.update(batch(k * 100 * kMs, {{5.5, 0.0}}));
+  EXPECT_EQ(plain.stats().confirmed_ever, 1);
+}
+
+TEST(TrackerTest, AConfirmedTrackThatKeepsLandingOnStaticStructureLosesItsSupport) {
+  TrackerOptions opt;
+  HalfPlaneEvidence ev;
+  Tracker tr(opt);
+  tr.setStaticEvidence(&ev);
+  // Walks at 0.5 m/s from x = 3 onto the "wall" (x >= 5 from k = 40) and stays there.
+  int last_confirmed = -1;
+  for (int k = 0; k < 80; ++k) {
+    const double x = std::min(3.0 + 0.05 * k, 5.3);
+    tr.update(batch(k * 100 * kMs, {{x, 0.0}}));
+    if (!tr.confirmedTracks().empty()) last_confirmed = k;
+  }
+  EXPECT_EQ(tr.stats().confirmed_ever, 1);
+  EXPECT_EQ(tr.stats().static_support_lost, 1);
+  // x >= 5 from k = 40: the 6th hit in a row on structure is k = 45.
+  EXPECT_EQ(last_confirmed, 44);
+}
+
+TEST(TrackerTest, ABirthInSpaceNeverSeenFreeNeedsMotionToBeConfirmed) {
+  TrackerOptions opt;
+  HalfPlaneEvidence ev;
+  Tracker still(opt);
+  still.setStaticEvidence(&ev);
+  for (int k = 0; k < 50; ++k) still.update(batch(k * 100 * kMs, {{1.0, 4.0}}));
+  EXPECT_EQ(still.stats().confirmed_ever, 0) << "standing where space was never seen free, no motion";
+  Tracker moving(opt);
+  moving.setStaticEvidence(&ev);
+  int confirmed_at = -1;
+  for (int k = 0; k < 50 && confirmed_at < 0; ++k) {
+    moving.update(batch(k * 100 * kMs, {{1.0 + 0.1 * k, 4.0}}));
+    if (!moving.confirmedTracks().empty()) confirmed_at = k;
+  }
+  EXPECT_EQ(confirmed_at, 4) << "its estimate moved 0.3 m by its 5th hit";
+  opt.lifecycle.unseen_free_needs_motion = false;
+  Tracker off(opt);
+  off.setStaticEvidence(&ev);
+  for (int k = 0; k < 50; ++k) off.update(batch(k * 100 * kMs, {{1.0, 4.0}}));
+  EXPECT_EQ(off.stats().confirmed_ever, 1);
+}
+
 }  // namespace
 }  // namespace laflector::tracking
