@@ -1,6 +1,6 @@
 laflector_add_library(calibration
   SOURCES static_environment.cpp likelihood_field.cpp correlative_search.cpp people.cpp
-          cost_functions.cpp calibrator.cpp bump_check.cpp
+          cost_functions.cpp calibrator.cpp landscape.cpp bump_check.cpp
   DEPS laflector::mapping laflector::sensors laflector::geometry laflector::common Ceres::ceres Eigen3::Eigen)
 # The app's job (file I/O, pictures, MRPT grid, LCM): kept out of the core.
 laflector_add_library(calibration_job

@@ -65,11 +65,25 @@ std::string qualityTable(const CalibrationResult& r) {
                   q.residual_rms_m * 100.0, q.overlap_fraction, q.people_pairs,
                   q.covariance_ok ? q.sigma_xy_m * 100.0 : -1.0,
                   q.covariance_ok ? geometry::radToDeg(q.sigma_yaw_rad) : -1.0,
-                  q.pinned ? "pinned" : q.well_constrained ? "yes" : "NO");
+                  q.pinned ? "pinned" : q.well_constrained ? "yes" : ("NO " + q.verdict).c_str());
     os << buf;
   }
   for (std::size_t i = 0; i < r.sensors.size(); ++i) {
-    if (!r.quality[i].warning.empty()) os << "WARNING " << r.sensors[i] << ": " << r.quality[i].warning << "\n";
+    const auto& q = r.quality[i];
+    if (!q.warning.empty()) os << "WARNING " << r.sensors[i] << ": " << q.warning << "\n";
+    if (!q.advice.empty()) os << "TO FIX " << r.sensors[i] << ": " << q.advice << "\n";
+    if (q.pinned || q.verdict == "unplaced") continue;
+    int ruled_out = 0;
+    for (const auto& h : q.alternatives) ruled_out += h.ruled_out_by_people;
+    std::snprintf(buf, sizeof buf,
+                  "people %s: %d seen together with another sensor (%d of %d samples agree); walls alone: sigma %s "
+                  "along (%.2f, %.2f)%s\n",
+                  r.sensors[i].c_str(), q.people.shared_people, q.people.agree, q.people.expected,
+                  q.walls_sigma_xy_m < 0 ? "undetermined" : (std::to_string(q.walls_sigma_xy_m * 100).substr(0, 5) + " cm").c_str(),
+                  q.walls_weak_direction.x(), q.walls_weak_direction.y(),
+                  ruled_out ? (", " + std::to_string(ruled_out) + " pose(s) the walls fit as well ruled out by people").c_str()
+                            : "");
+    os << buf;
   }
   os << "solver: " << (r.usable ? "" : "NOT USABLE: ") << r.solver_summary << "\n";
   return os.str();
@@ -101,7 +115,30 @@ std::string qualityJson(const CalibrationResult& r) {
     s["sigma_yaw_deg"] = q.covariance_ok ? geometry::radToDeg(q.sigma_yaw_rad) : -1.0;
     s["weak_direction"] = {q.weak_direction.x(), q.weak_direction.y()};
     s["well_constrained"] = q.well_constrained;
+    s["verdict"] = q.verdict;
+    s["ambiguous"] = q.ambiguous;
+    s["people_contradict"] = q.people_contradict;
     s["warning"] = q.warning;
+    s["advice"] = q.advice;
+    s["walls_sigma_xy_m"] = q.walls_sigma_xy_m;
+    s["walls_sigma_yaw_deg"] = q.walls_sigma_yaw_rad < 0 ? -1.0 : geometry::radToDeg(q.walls_sigma_yaw_rad);
+    s["walls_weak_direction"] = {q.walls_weak_direction.x(), q.walls_weak_direction.y()};
+    s["landscape_spread_m"] = q.landscape_spread_m;
+    s["landscape_spread_deg"] = geometry::radToDeg(q.landscape_spread_rad);
+    s["shared_people"] = q.people.shared_people;
+    s["people_agree_samples"] = q.people.agree;
+    s["people_expected_samples"] = q.people.expected;
+    s["alternatives"] = nlohmann::json::array();
+    for (const auto& h : q.alternatives) {
+      s["alternatives"].push_back({{"pose", {{"x", h.T_site_sensor.x}, {"y", h.T_site_sensor.y},
+                                             {"yaw_deg", geometry::radToDeg(h.T_site_sensor.yaw)}}},
+                                   {"relation", h.relation},
+                                   {"matched_points", h.matched_points},
+                                   {"conflicts", h.conflicts},
+                                   {"people_agree_samples", h.people.agree},
+                                   {"people_expected_samples", h.people.expected},
+                                   {"ruled_out_by_people", h.ruled_out_by_people}});
+    }
     j["sensors"].push_back(s);
   }
   for (const auto& e : r.edges) {
@@ -249,7 +286,7 @@ CalibrateJobResult runCalibrateJob(const CalibrateJobOptions& o, std::ostream& o
   site::saveSite(site, o.out_path);
   job.overlay_png = o.overlay_png.empty() ? (out_dir / (out_path.stem().string() + "_overlay.png")).string()
                                           : o.overlay_png;
-  writeOverlayPng(envs, r.sensors, r.T_site_sensor, job.overlay_png);
+  writeOverlayPng(envs, r.sensors, r.T_site_sensor, job.overlay_png, 1400, &r.quality);
   out << qualityTable(r);
   if (!o.report_json.empty()) {
     std::ofstream j(o.report_json);

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "calibration/cost_functions.h"
+#include "calibration/landscape.h"
 #include "common/error.h"
 
 namespace laflector::calibration {
@@ -48,6 +49,76 @@ bool seesSurface(const SensorModel& m, const Eigen::Vector2d& q, double gate) {
   return std::isfinite(r) && std::abs(r - q.norm()) <= gate;
 }
 
+// Ambiguity from the landscape, and what to record to fix a sensor that is
+// not well constrained.
+void describeQuality(CalibrationResult& res, const std::vector<std::unique_ptr<SensorModel>>& models,
+                     const std::vector<bool>& fixed, const CalibrationOptions& o) {
+  const int n = static_cast<int>(models.size());
+  for (int i = 0; i < n; ++i) {
+    SensorQuality& q = res.quality[i];
+    if (fixed[i] || q.verdict == "unplaced") continue;
+    const Pose2& T = res.T_site_sensor[i];
+    if (q.people_contradict) {
+      q.well_constrained = false;
+      q.verdict = "contradicted";
+      q.warning = "people contradict this pose: most people it saw fall where " + q.people_contradicted_by +
+                  " sees open floor and nobody (or the other way round); the pose is probably wrong" +
+                  (q.warning.empty() ? "" : "; " + q.warning);
+    }
+    if (q.ambiguous) {
+      q.well_constrained = false;
+      q.verdict = "ambiguous";
+      q.sigma_xy_m = std::max(q.sigma_xy_m, q.landscape_spread_m);
+      q.sigma_yaw_rad = std::max(q.sigma_yaw_rad, q.landscape_spread_rad);
+      std::string alts;
+      int shown = 0, alive = 0;
+      for (const auto& h : q.alternatives) {
+        if (h.ruled_out_by_people) continue;
+        ++alive;
+        if (shown++ >= 3) continue;
+        alts += std::string(alts.empty() ? "" : "; ") +
+                fmt("(%.2f, %.2f, %.1f deg) ", h.T_site_sensor.x, h.T_site_sensor.y,
+                    geometry::radToDeg(h.T_site_sensor.yaw)) +
+                h.relation;
+      }
+      std::string w = fmt("ambiguous: the walls fit %.0f other pose(s) as well as this one: ", alive) + alts;
+      if (alive > shown) w += fmt("; and %.0f more", alive - shown);
+      w += fmt("; people seen together with another sensor: %.0f (%.0f of %.0f samples agree), too few to decide",
+               q.people.shared_people, q.people.agree, q.people.expected);
+      q.warning = q.warning.empty() ? w : w + "; " + q.warning;
+    }
+    if (q.well_constrained) continue;
+    // The partner: the nearest sensor that is placed well (else any other).
+    int partner = -1;
+    double best = 1e18;
+    for (int pass = 0; pass < 2 && partner < 0; ++pass) {
+      for (int m = 0; m < n; ++m) {
+        if (m == i || models[m]->env.beams() == 0 || res.quality[m].verdict == "unplaced") continue;
+        if (pass == 0 && !res.quality[m].well_constrained) continue;
+        const double d = std::hypot(res.T_site_sensor[m].x - T.x, res.T_site_sensor[m].y - T.y);
+        if (d < best) {
+          best = d;
+          partner = m;
+        }
+      }
+    }
+    if (partner < 0) continue;
+    Eigen::Vector2d u;
+    double ratio = 1.0;
+    wallsWeakDirection(models[i]->env, &u, &ratio);
+    u = T.rotation() * u;
+    std::string along;
+    if (ratio < o.landscape.slide_ratio) {
+      along = fmt(" along the corridor (direction (%.2f, %.2f))", u.x(), u.y());
+    } else if (q.covariance_ok && q.walls_sigma_xy_m > o.quality.max_sigma_xy_m) {
+      along = fmt(" along (%.2f, %.2f), the direction the walls leave weak", q.walls_weak_direction.x(),
+                  q.walls_weak_direction.y());
+    }
+    q.advice = "record people walking from " + res.sensors[partner] + " to " + res.sensors[i] + along +
+               ", through both views, so that both sensors see the same person at the same time";
+  }
+}
+
 struct PeopleLink {
   int i, j;
   std::vector<CentroidPair> pairs;
@@ -69,6 +140,7 @@ SensorModel buildSensorModel(const SensorRecording& rec, const CalibrationOption
       m.moving_clusters += static_cast<int>(per_scan.back().size());
     }
     m.tracks = buildTracklets(per_scan, o.people);
+    m.samples = peopleSamples(m.tracks);
   }
   return m;
 }
@@ -270,59 +342,86 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
   // linearised problem at the solution: point-to-plane terms for the matched
   // static points (the unsigned distance field's own gradient vanishes on the
   // surface) and the gated centroid pairs, all at their sigma.
-  ceres::Problem lin;
-  std::vector<int> lin_terms(n, 0);
-  for (int i = 0; i < n; ++i) {
-    lin.AddParameterBlock(xy[i].data(), 2);
-    lin.AddParameterBlock(&yaw[i], 1);
-    lin.SetManifold(&yaw[i], angleManifold());
-  }
-  const double g = ro.min_visibility_gate_m;
-  for (int i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < pts[i].size(); ++k) {
-      const Eigen::Vector2d& p = pts[i][k];
-      for (int j = 0; j < n; ++j) {
-        if (j == i || models[j]->field.empty() || (fixed[i] && fixed[j])) continue;
-        const Pose2 T_j_i = T[j].inverse() * T[i];
-        const Eigen::Vector2d qj = T_j_i * p;
-        if (!seesSurface(*models[j], qj, g)) continue;
-        const Eigen::Vector2d nj = T_j_i.rotation() * nrm[i][k];
-        lin.AddResidualBlock(pointToPlaneCost(nj, qj, p, ro.point_sigma_m), nullptr, xy[i].data(), &yaw[i],
-                             xy[j].data(), &yaw[j]);
-        ++lin_terms[i];
-        ++lin_terms[j];
+  struct Cov {
+    bool ok = false;
+    std::vector<int> terms;
+    std::vector<Eigen::Matrix3d> c;
+  };
+  // with_people = false: what the walls alone pin.
+  auto covariance = [&](bool with_people) {
+    Cov out;
+    out.terms.assign(n, 0);
+    out.c.assign(n, Eigen::Matrix3d::Zero());
+    ceres::Problem lin;
+    std::vector<int>& lin_terms = out.terms;
+    for (int i = 0; i < n; ++i) {
+      lin.AddParameterBlock(xy[i].data(), 2);
+      lin.AddParameterBlock(&yaw[i], 1);
+      lin.SetManifold(&yaw[i], angleManifold());
+    }
+    const double g = ro.min_visibility_gate_m;
+    for (int i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < pts[i].size(); ++k) {
+        const Eigen::Vector2d& p = pts[i][k];
+        for (int j = 0; j < n; ++j) {
+          if (j == i || models[j]->field.empty() || (fixed[i] && fixed[j])) continue;
+          const Pose2 T_j_i = T[j].inverse() * T[i];
+          const Eigen::Vector2d qj = T_j_i * p;
+          if (!seesSurface(*models[j], qj, g)) continue;
+          const Eigen::Vector2d nj = T_j_i.rotation() * nrm[i][k];
+          lin.AddResidualBlock(pointToPlaneCost(nj, qj, p, ro.point_sigma_m), nullptr, xy[i].data(), &yaw[i],
+                               xy[j].data(), &yaw[j]);
+          ++lin_terms[i];
+          ++lin_terms[j];
+        }
       }
     }
-  }
-  for (const auto& l : people) {
-    if (fixed[l.i] && fixed[l.j]) continue;
-    for (const auto& c : l.pairs) {
-      if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > ro.min_people_gate_m) continue;
-      lin.AddResidualBlock(centroidPairCost(c.a_i, c.b_j, ro.people_sigma_m), nullptr, xy[l.i].data(), &yaw[l.i],
-                           xy[l.j].data(), &yaw[l.j]);
-      ++lin_terms[l.i];
-      ++lin_terms[l.j];
+    if (with_people) {
+      for (const auto& l : people) {
+        if (fixed[l.i] && fixed[l.j]) continue;
+        for (const auto& c : l.pairs) {
+          if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > ro.min_people_gate_m) continue;
+          lin.AddResidualBlock(centroidPairCost(c.a_i, c.b_j, ro.people_sigma_m), nullptr, xy[l.i].data(),
+                               &yaw[l.i], xy[l.j].data(), &yaw[l.j]);
+          ++lin_terms[l.i];
+          ++lin_terms[l.j];
+        }
+      }
     }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (fixed[i]) {
-      lin.SetParameterBlockConstant(xy[i].data());
-      lin.SetParameterBlockConstant(&yaw[i]);
+    for (int i = 0; i < n; ++i) {
+      if (fixed[i]) {
+        lin.SetParameterBlockConstant(xy[i].data());
+        lin.SetParameterBlockConstant(&yaw[i]);
+      }
     }
-  }
-  std::vector<std::pair<const double*, const double*>> blocks;
-  for (int i = 0; i < n; ++i) {
-    if (fixed[i] || lin_terms[i] == 0) continue;
-    blocks.emplace_back(xy[i].data(), xy[i].data());
-    blocks.emplace_back(xy[i].data(), &yaw[i]);
-    blocks.emplace_back(&yaw[i], &yaw[i]);
-  }
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  co.min_reciprocal_condition_number = 1e-12;
-  ceres::Covariance cov(co);
-  const bool cov_ok = !blocks.empty() && cov.Compute(blocks, &lin);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (int i = 0; i < n; ++i) {
+      if (fixed[i] || lin_terms[i] == 0) continue;
+      blocks.emplace_back(xy[i].data(), xy[i].data());
+      blocks.emplace_back(xy[i].data(), &yaw[i]);
+      blocks.emplace_back(&yaw[i], &yaw[i]);
+    }
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = 0;
+    co.min_reciprocal_condition_number = 1e-12;
+    ceres::Covariance cov(co);
+    out.ok = !blocks.empty() && cov.Compute(blocks, &lin);
+    if (!out.ok) return out;
+    for (int i = 0; i < n; ++i) {
+      if (fixed[i] || lin_terms[i] == 0) continue;
+      double cxx[4], cxy[2], cyy[1];
+      cov.GetCovarianceBlock(xy[i].data(), xy[i].data(), cxx);
+      cov.GetCovarianceBlock(xy[i].data(), &yaw[i], cxy);
+      cov.GetCovarianceBlock(&yaw[i], &yaw[i], cyy);
+      out.c[i] << cxx[0], cxx[1], cxy[0], cxx[2], cxx[3], cxy[1], cxy[0], cxy[1], cyy[0];
+    }
+    return out;
+  };
+  const Cov full = covariance(true);
+  const Cov walls = o.use_people ? covariance(false) : full;
+  const std::vector<int>& lin_terms = full.terms;
+  const bool cov_ok = full.ok;
   const double max_yaw = geometry::degToRad(o.quality.max_sigma_yaw_deg);
   for (int i = 0; i < n; ++i) {
     SensorQuality& q = res.quality[i];
@@ -331,26 +430,31 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
       q.sigma_xy_m = 0.0;
       q.sigma_yaw_rad = 0.0;
       q.well_constrained = true;
+      q.verdict = "pinned";
       continue;
     }
+    q.verdict = "weak";
     if (point_terms[i] + people_terms[i] == 0 || lin_terms[i] == 0) {
       q.warning = "no shared view: no static surface and no person seen together with another sensor";
+      q.verdict = "unplaced";
       continue;
     }
     if (!cov_ok) {
       q.warning = "pose not determined: the information matrix is singular (single wall, corridor or no shared view)";
       continue;
     }
-    double cxx[4], cxy[2], cyy[1];
-    cov.GetCovarianceBlock(xy[i].data(), xy[i].data(), cxx);
-    cov.GetCovarianceBlock(xy[i].data(), &yaw[i], cxy);
-    cov.GetCovarianceBlock(&yaw[i], &yaw[i], cyy);
-    q.covariance << cxx[0], cxx[1], cxy[0], cxx[2], cxx[3], cxy[1], cxy[0], cxy[1], cyy[0];
+    q.covariance = full.c[i];
     q.covariance_ok = true;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(q.covariance.topLeftCorner<2, 2>());
     q.sigma_xy_m = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
     q.weak_direction = es.eigenvectors().col(1);
-    q.sigma_yaw_rad = std::sqrt(std::max(0.0, cyy[0]));
+    q.sigma_yaw_rad = std::sqrt(std::max(0.0, q.covariance(2, 2)));
+    if (walls.ok && walls.terms[i] > 0) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> ew(walls.c[i].topLeftCorner<2, 2>());
+      q.walls_sigma_xy_m = std::sqrt(std::max(0.0, ew.eigenvalues()(1)));
+      q.walls_weak_direction = ew.eigenvectors().col(1);
+      q.walls_sigma_yaw_rad = std::sqrt(std::max(0.0, walls.c[i](2, 2)));
+    }
     const double sigma_min = std::sqrt(std::max(0.0, es.eigenvalues()(0)));
     std::string w;
     if (q.sigma_xy_m > o.quality.max_sigma_xy_m) {
@@ -364,6 +468,7 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
     }
     q.warning = w;
     q.well_constrained = w.empty();
+    q.verdict = q.well_constrained ? "ok" : "weak";
   }
   return res;
 }
@@ -388,6 +493,7 @@ CalibrationResult calibrateModels(const std::vector<std::unique_ptr<SensorModel>
   };
   std::map<std::pair<int, int>, std::vector<Hyp>> hyps;
   std::map<std::pair<int, int>, std::vector<CentroidPair>> ppairs;
+  std::map<std::pair<int, int>, std::vector<Pose2>> all_hyps;  // for the landscape
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       PairEdge e;
@@ -404,6 +510,11 @@ CalibrationResult calibrateModels(const std::vector<std::unique_ptr<SensorModel>
         e.people_ambiguous = pm.ambiguous;
         e.T_i_j_people = pm.T_i_j;
       }
+      auto& all = all_hyps[{i, j}];
+      for (std::size_t k = 0; k < sm.ranked.size() && static_cast<int>(k) < o.landscape.pair_hypotheses; ++k) {
+        all.push_back(sm.ranked[k].first);
+      }
+      if (pm.valid) all.push_back(pm.T_i_j);
       auto& h = hyps[{i, j}];
       for (std::size_t k = 0; k < sm.ranked.size() && static_cast<int>(k) < o.hypotheses_per_pair; ++k) {
         h.push_back({sm.ranked[k].first, "static"});
@@ -430,6 +541,7 @@ CalibrationResult calibrateModels(const std::vector<std::unique_ptr<SensorModel>
   // (a symmetric room) rarely fits the others, nor the people.
   std::vector<std::vector<Eigen::Vector2d>> sub(n);
   for (int i = 0; i < n; ++i) sub[i] = subsamplePoints(models[i]->env.points, o.search.coarse_point_spacing_m);
+  const JointScorer scorer(models, o);
   auto pairScore = [&](int m, int j, const Pose2& T_site_m, const Pose2& T_site_j, bool* people_agree) {
     const Pose2 T_m_j = T_site_m.inverse() * T_site_j;
     double s = 0.0;
@@ -498,14 +610,160 @@ CalibrationResult calibrateModels(const std::vector<std::unique_ptr<SensorModel>
   // Gauge: the root (a sensor, or a floor plan model) fixes the site frame.
   fixed[root] = true;
   CalibrationResult res = refinePoses(models, init, fixed, o);
+
+  // The landscape of every placed free sensor with the others where they
+  // are: the poses the walls fit as well, and what the people say. A sensor
+  // whose pose the people rule out moves to the hypothesis they agree with
+  // (one at a time, each followed by a joint refinement).
+  // Hypotheses move one sensor, or every free placed sensor together (two
+  // sensors placed consistently with each other may both be on the wrong
+  // side of a corridor relative to the pinned one).
+  std::vector<bool> group(n, false);
+  int n_free = 0;
+  for (int i = 0; i < n; ++i) {
+    group[i] = in[i] && !fixed[i];
+    n_free += group[i];
+  }
+  auto candidatesOf = [&](int j, const std::vector<Pose2>& T) {
+    std::vector<Pose2> cands;
+    for (int i = 0; i < n; ++i) {
+      if (i == j || !in[i]) continue;
+      for (const auto& h : all_hyps[{std::min(i, j), std::max(i, j)}]) cands.push_back(T[i] * (i < j ? h : h.inverse()));
+    }
+    return cands;
+  };
+  struct Land {
+    std::vector<SensorLandscape> single;
+    SensorLandscape group;
+    int group_ref = -1;
+  };
+  auto landscapes = [&](const std::vector<Pose2>& T) {
+    Land L;
+    L.single.resize(n);
+    for (int j = 0; j < n; ++j) {
+      if (!group[j]) continue;
+      std::vector<bool> mv(n, false);
+      mv[j] = true;
+      L.single[j] = assessLandscape(scorer, mv, j, T, in, candidatesOf(j, T), o);
+      if (L.group_ref < 0) L.group_ref = j;
+    }
+    if (n_free > 1) {
+      // The group's candidates: every candidate of each member, as a move of all.
+      std::vector<Pose2> cands;
+      const int r = L.group_ref;
+      for (int j = 0; j < n; ++j) {
+        if (!group[j]) continue;
+        for (const auto& c : candidatesOf(j, T)) cands.push_back(c * T[j].inverse() * T[r]);
+      }
+      L.group = assessLandscape(scorer, group, r, T, in, cands, o);
+    }
+    return L;
+  };
+  Land land = landscapes(res.T_site_sensor);
+  for (int sw = 0; sw < o.landscape.max_switches; ++sw) {
+    // The move the people support most: one sensor, or the group.
+    int move = -2, gain = 0;  // -1: the group
+    auto consider = [&](const SensorLandscape& L, int who) {
+      if (L.hypotheses.empty() || L.winner == 0) return;
+      auto net = [&](const PoseHypothesis& h) {
+        return h.people.agree - o.landscape.people_miss_weight * (h.people.expected - h.people.agree);
+      };
+      const int g = static_cast<int>(net(L.hypotheses[L.winner]) - net(L.hypotheses[0]));
+      if (move == -2 || g > gain) {
+        move = who;
+        gain = g;
+      }
+    };
+    for (int j = 0; j < n; ++j) consider(land.single[j], j);
+    if (n_free > 1) consider(land.group, -1);
+    if (move == -2) break;
+    std::vector<Pose2> start = res.T_site_sensor;
+    const Pose2 G = move >= 0 ? land.single[move].G_winner : land.group.G_winner;
+    for (int i = 0; i < n; ++i) {
+      if (move >= 0 ? i == move : group[i]) {
+        start[i] = G * start[i];
+        from[i] = "people";
+      }
+    }
+    res = refinePoses(models, start, fixed, o);
+    land = landscapes(res.T_site_sensor);
+  }
+
   res.edges = edges;
   for (int i = 0; i < n; ++i) {
-    res.quality[i].initial_from = from[i];
-    if (!in[i] && res.quality[i].warning.empty()) {
-      res.quality[i].warning = "no shared view with the other sensors: pose not found";
-      res.quality[i].well_constrained = false;
+    SensorQuality& q = res.quality[i];
+    q.initial_from = from[i];
+    if (!in[i]) {
+      if (q.warning.empty()) q.warning = "no shared view with the other sensors: pose not found";
+      q.well_constrained = false;
+      q.verdict = "unplaced";
+      continue;
+    }
+    if (fixed[i]) continue;
+    const SensorLandscape& L = land.single[i];
+    q.people = L.hypotheses.empty() ? PeopleEvidence{} : L.hypotheses[L.winner].people;
+    for (std::size_t k = 0; k < L.hypotheses.size(); ++k) {
+      const auto& h = L.hypotheses[k];
+      if (static_cast<int>(k) == L.winner || !h.fits_walls) continue;
+      const Pose2& W = L.hypotheses[L.winner].T_site_sensor;
+      if (std::hypot(h.T_site_sensor.x - W.x, h.T_site_sensor.y - W.y) < o.landscape.distinct_m &&
+          std::abs(geometry::wrapAngle(h.T_site_sensor.yaw - W.yaw)) < geometry::degToRad(o.landscape.distinct_deg))
+        continue;
+      q.alternatives.push_back(h);
+    }
+    std::sort(q.alternatives.begin(), q.alternatives.end(), [](const PoseHypothesis& a, const PoseHypothesis& b) {
+      if (a.ruled_out_by_people != b.ruled_out_by_people) return !a.ruled_out_by_people;
+      return a.conflicts < b.conflicts;
+    });
+    q.ambiguous = L.ambiguous;
+    // People contradict the pose itself: many put where another sensor sees
+    // open floor, almost none seen there. Another pose must exist that the
+    // search did not offer.
+
+    q.landscape_spread_m = L.spread_m;
+    q.landscape_spread_rad = L.spread_rad;
+    if (n_free > 1 && land.group.ambiguous) {
+      // The whole group could sit elsewhere relative to the pinned sensor.
+      const SensorLandscape& Gl = land.group;
+      q.ambiguous = true;
+      q.landscape_spread_m = std::max(q.landscape_spread_m, Gl.spread_m);
+      q.landscape_spread_rad = std::max(q.landscape_spread_rad, Gl.spread_rad);
+      for (std::size_t k = 0; k < Gl.hypotheses.size(); ++k) {
+        const auto& h = Gl.hypotheses[k];
+        if (static_cast<int>(k) == Gl.winner || !h.fits_walls || h.ruled_out_by_people) continue;
+        PoseHypothesis hi = h;
+        // As this sensor's pose (the group moves rigidly).
+        hi.T_site_sensor = h.T_site_sensor * res.T_site_sensor[land.group_ref].inverse() * res.T_site_sensor[i];
+        hi.relation = h.relation + " (with the other free sensors)";
+        q.alternatives.push_back(hi);
+      }
     }
   }
+  // People contradict a pose when most of the people one sensor tracks fall
+  // where another sees open floor and nobody. Which of the two is wrong?
+  // Trust the pinned sensor first, then the sensors it does not contradict.
+  auto contradicts = [&](int m, int i) {
+    const PeopleEvidence ev = scorer.pairPeople(m, res.T_site_sensor[m], i, res.T_site_sensor[i]);
+    return ev.expected >= o.landscape.contradict_expected && ev.rate() < o.landscape.contradict_rate;
+  };
+  if (o.use_people) {
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int i = 0; i < n; ++i) {
+        SensorQuality& q = res.quality[i];
+        if (fixed[i] || !in[i] || q.people_contradict) continue;
+        for (int m = 0; m < n; ++m) {
+          if (m == i || !in[m]) continue;
+          const bool trusted = pass == 0 ? fixed[m] : !res.quality[m].people_contradict;
+          if (trusted && contradicts(m, i)) {
+            q.people_contradict = true;
+            q.people_contradicted_by = res.sensors[m];
+            break;
+          }
+        }
+      }
+    }
+  }
+  describeQuality(res, models, fixed, o);
   return res;
 }
 

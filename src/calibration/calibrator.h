@@ -53,6 +53,42 @@ struct QualityOptions {
   double overlap_distance_m = 0.1;   ///< a point within this of another sensor's surface overlaps [m]
 };
 
+/// The cost landscape of each sensor's pose (issue 18): every pose the walls
+/// fit nearly as well as the best (a corridor's mirror, a copy slid along
+/// it) is kept as a hypothesis, and the people seen by two sensors at the
+/// same time decide among them.
+struct LandscapeOptions {
+  /// A hypothesis fits the walls as well as the best when its static points
+  /// lying in another sensor's free space (both ways, over all other
+  /// sensors) exceed the fewest any hypothesis has by at most this ...
+  int margin_conflicts = 20;
+  /// ... and the surface it matches is at least this many coarse points and
+  /// this share of the most any hypothesis matches (more overlap is not
+  /// more right: a corridor's mirror may overlap more than the truth).
+  double min_matched_points = 30.0;
+  double min_matched_share = 0.25;
+  /// People: a hypothesis counts its agreeing samples minus this much per
+  /// sample put where another sensor saw nobody (see PeopleEvidence) ...
+  double people_miss_weight = 0.2;
+  /// ... and is ruled out when the best count beats it by this many, the
+  /// best agreeing in at least this many samples.
+  int min_people_agree = 15;
+  /// Ranked pairwise static candidates per other sensor tried.
+  int pair_hypotheses = 40;
+  /// When the walls' normals leave a direction weak (min/max eigenvalue of
+  /// sum n n^T below this), the score is profiled along it ...
+  double slide_ratio = 0.2;
+  double profile_step_m = 0.2;  ///< ... at this step ...
+  double profile_max_m = 25.0;  ///< ... up to this far either way [m]
+  double distinct_m = 0.5;      ///< hypotheses this close (and distinct_deg) are one
+  double distinct_deg = 8.0;
+  int max_switches = 4;         ///< re-placements of sensors the people moved
+  /// The chosen pose is contradicted by people when at least this many of
+  /// its samples are expected in other views and fewer than this share agree.
+  int contradict_expected = 60;
+  double contradict_rate = 0.1;
+};
+
 struct CalibrationOptions {
   StaticEnvironmentOptions environment;
   LikelihoodFieldOptions field;
@@ -60,6 +96,7 @@ struct CalibrationOptions {
   PeopleOptions people;
   RefineOptions refine;
   QualityOptions quality;
+  LandscapeOptions landscape;
   bool use_people = true;
   /// Model that fixes the frame (gauge); empty = the first. A floor plan is
   /// a model without beams (see floorPlanModel()) pinned this way.
@@ -80,6 +117,7 @@ struct SensorModel {
   StaticEnvironment env;
   LikelihoodField field;
   std::vector<Tracklet> tracks;  ///< moving-cluster tracklets, sensor frame
+  PeopleSamples samples;         ///< the tracklets' samples in time order
   int moving_clusters = 0;
 };
 
@@ -104,6 +142,17 @@ struct PairEdge {
   bool in_tree = false;            ///< the initial guess agrees with this pair's best estimate
 };
 
+/// One pose a sensor could have: the chosen one or an alternative.
+struct PoseHypothesis {
+  geometry::Pose2 T_site_sensor;
+  double matched_points = 0.0;    ///< surface matched with the other sensors (coarse points, kernel-weighted)
+  int conflicts = 0;              ///< static points in another sensor's free space (both ways)
+  PeopleEvidence people;          ///< against every other placed sensor
+  bool fits_walls = false;        ///< static score within the margin of the best
+  bool ruled_out_by_people = false;
+  std::string relation;           ///< to the chosen pose, e.g. "turned 180 deg, 18.2 m away"
+};
+
 struct SensorQuality {
   std::string sensor;
   bool pinned = false;
@@ -118,7 +167,31 @@ struct SensorQuality {
   double sigma_xy_m = -1.0;       ///< sqrt of the largest xy eigenvalue
   double sigma_yaw_rad = -1.0;
   Eigen::Vector2d weak_direction{0, 0};  ///< site-frame direction of sigma_xy
+  /// The local figures above from the static terms alone (people left out):
+  /// what the walls pin; -1 when the walls alone leave the pose undetermined.
+  double walls_sigma_xy_m = -1.0;
+  double walls_sigma_yaw_rad = -1.0;
+  Eigen::Vector2d walls_weak_direction{0, 0};
+  /// People seen by this sensor and another at the same time, at the chosen
+  /// pose: agreeing samples out of those expected, and tracklet pairs that
+  /// agree throughout (people seen together).
+  PeopleEvidence people;
+  /// Every other pose the walls fit within the margin (ruled out by people or
+  /// not), best static score first; the chosen pose is not among them.
+  std::vector<PoseHypothesis> alternatives;
+  bool ambiguous = false;          ///< an alternative is not ruled out
+  bool people_contradict = false;  ///< the people seen by another sensor do not fit this pose
+  std::string people_contradicted_by;
+  /// Largest distance and turn between the chosen pose and a hypothesis that
+  /// is not ruled out (0 when the pose is unique) [m, rad].
+  double landscape_spread_m = 0.0;
+  double landscape_spread_rad = 0.0;
+  /// What to record to fix an ambiguous or weak pose (empty when fine).
+  std::string advice;
   bool well_constrained = false;
+  /// "pinned", "ok", "ambiguous" (another pose fits nearly as well), "weak"
+  /// (sigma above the bounds) or "unplaced" (no shared view).
+  std::string verdict;
   std::string warning;            ///< empty when well constrained
 };
 

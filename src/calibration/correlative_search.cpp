@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_set>
 
 namespace laflector::calibration {
@@ -37,6 +38,41 @@ double oneWay(const StaticEnvironment& a, const LikelihoodField& field_a, const 
     }
   }
   return s;
+}
+
+void countOneWay(const StaticEnvironment& a, const LikelihoodField& field_a, const std::vector<Eigen::Vector2d>& pts,
+                 const Pose2& T_a_b, const CorrelativeSearchOptions& o, MatchCounts& c,
+                 const std::vector<Eigen::Vector2d>* normals) {
+  const double inv2s2 = 1.0 / (2.0 * o.match_sigma_m * o.match_sigma_m);
+  const Eigen::Vector2d b_origin = T_a_b.translation();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector2d q = T_a_b * pts[i];
+    const double d = field_a.distance(q);
+    if (normals && d < o.free_space_margin_m) {
+      // Both sensors see this surface: from the same side of it?
+      const Eigen::Vector2d n = T_a_b.rotation() * (*normals)[i];
+      const double sa = n.dot(-q), sb = n.dot(b_origin - q);
+      if (n.squaredNorm() > 0.5 && sa * sb < 0 && std::abs(sa) > 0.05 * q.norm() &&
+          std::abs(sb) > 0.05 * (b_origin - q).norm()) {
+        ++c.conflicts;
+        continue;
+      }
+    }
+    c.matched += std::exp(-d * d * inv2s2);
+    // In front of a's surface at that bearing, on the nearest beam and both
+    // its neighbours, and away from every surface of a (a beam grazing a
+    // wall changes range fast with bearing: the nearest beam's range alone
+    // would call points on that wall conflicts).
+    if (d <= o.free_space_margin_m) continue;
+    const int k = a.beamAt(std::atan2(q.y(), q.x()));
+    if (k < 0) continue;
+    double r = std::numeric_limits<double>::infinity();
+    for (int b = std::max(0, k - 1); b <= std::min(static_cast<int>(a.beams()) - 1, k + 1); ++b) {
+      const float rb = a.static_range_m[static_cast<std::size_t>(b)];
+      if (std::isfinite(rb)) r = std::min(r, static_cast<double>(rb));
+    }
+    if (std::isfinite(r) && q.norm() < r - o.free_space_margin_m) ++c.conflicts;
+  }
 }
 
 struct Scorer {
@@ -96,6 +132,18 @@ double matchScore(const StaticEnvironment& ref, const LikelihoodField& ref_field
                   const Pose2& T, const CorrelativeSearchOptions& o) {
   Scorer s{ref, ref_field, src, src_field, ref_points, src_points, o};
   return s(T);
+}
+
+MatchCounts matchCounts(const StaticEnvironment& ref, const LikelihoodField& ref_field,
+                        const std::vector<Eigen::Vector2d>& ref_points, const StaticEnvironment& src,
+                        const LikelihoodField& src_field, const std::vector<Eigen::Vector2d>& src_points,
+                        const Pose2& T, const CorrelativeSearchOptions& o,
+                        const std::vector<Eigen::Vector2d>* ref_normals,
+                        const std::vector<Eigen::Vector2d>* src_normals) {
+  MatchCounts c;
+  countOneWay(ref, ref_field, src_points, T, o, c, src_normals);
+  countOneWay(src, src_field, ref_points, T.inverse(), o, c, ref_normals);
+  return c;
 }
 
 double matchScore(const StaticEnvironment& ref, const LikelihoodField& ref_field, const StaticEnvironment& src,

@@ -50,6 +50,23 @@ double matchScore(const StaticEnvironment& ref, const LikelihoodField& ref_field
                   const LikelihoodField& src_field, const std::vector<Eigen::Vector2d>& src_points,
                   const geometry::Pose2& T_ref_src, const CorrelativeSearchOptions& options = {});
 
+/// The two parts of that score over both point sets, not normalised: the
+/// match kernel summed (how much surface coincides) and the points lying in
+/// the other sensor's free space (how much contradicts).
+struct MatchCounts {
+  double matched = 0.0;
+  int conflicts = 0;
+};
+/// With the points' unit normals (zero = unknown), a point matching the
+/// other's surface while the two sensors look at that surface from opposite
+/// sides (through a wall) is a conflict too.
+MatchCounts matchCounts(const StaticEnvironment& ref, const LikelihoodField& ref_field,
+                        const std::vector<Eigen::Vector2d>& ref_points, const StaticEnvironment& src,
+                        const LikelihoodField& src_field, const std::vector<Eigen::Vector2d>& src_points,
+                        const geometry::Pose2& T_ref_src, const CorrelativeSearchOptions& options = {},
+                        const std::vector<Eigen::Vector2d>* ref_normals = nullptr,
+                        const std::vector<Eigen::Vector2d>* src_normals = nullptr);
+
 /// One point per voxel of `spacing_m`.
 std::vector<Eigen::Vector2d> subsamplePoints(const std::vector<Eigen::Vector2d>& points, double spacing_m);
 

@@ -1,6 +1,7 @@
 #include "calibration/map_io.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -124,21 +125,46 @@ FusedMapFiles writeFusedMap(const std::vector<const StaticEnvironment*>& envs, c
 }
 
 void writeOverlayPng(const std::vector<const StaticEnvironment*>& envs, const std::vector<std::string>& names,
-                     const std::vector<Pose2>& T, const std::string& path, int max_side_px) {
-  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (std::size_t s = 0; s < envs.size(); ++s) {
-    lo = lo.cwiseMin(T[s].translation());
-    hi = hi.cwiseMax(T[s].translation());
-    for (const auto& p : envs[s]->points) {
-      lo = lo.cwiseMin(T[s] * p);
-      hi = hi.cwiseMax(T[s] * p);
+                     const std::vector<Pose2>& T, const std::string& path, int max_side_px,
+                     const std::vector<SensorQuality>* quality) {
+  // The alternatives worth drawing: not ruled out by people, 3 per sensor.
+  std::vector<std::vector<Pose2>> alts(envs.size());
+  std::vector<std::string> notes;
+  if (quality) {
+    for (std::size_t s = 0; s < envs.size() && s < quality->size(); ++s) {
+      const SensorQuality& q = (*quality)[s];
+      for (const auto& h : q.alternatives) {
+        if (!h.ruled_out_by_people && q.ambiguous && alts[s].size() < 3) alts[s].push_back(h.T_site_sensor);
+      }
+      if (!q.pinned && !q.well_constrained) {
+        std::string v = q.verdict.empty() ? "not well constrained" : q.verdict;
+        for (auto& c : v) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+        notes.push_back(names[s] + " " + v + (alts[s].empty() ? "" : " (other poses drawn with '?')") +
+                        (q.advice.empty() ? "" : ": " + q.advice));
+      }
     }
+  }
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  auto extend = [&](const StaticEnvironment& env, const Pose2& Ts) {
+    lo = lo.cwiseMin(Ts.translation());
+    hi = hi.cwiseMax(Ts.translation());
+    for (const auto& p : env.points) {
+      lo = lo.cwiseMin(Ts * p);
+      hi = hi.cwiseMax(Ts * p);
+    }
+  };
+  for (std::size_t s = 0; s < envs.size(); ++s) {
+    extend(*envs[s], T[s]);
+    for (const auto& a : alts[s]) extend(*envs[s], a);
   }
   lo -= Eigen::Vector2d(0.5, 0.5);
   hi += Eigen::Vector2d(0.5, 0.5);
   const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const double ppm = max_side_px / span;  // pixels per metre
-  const int W = static_cast<int>((hi.x() - lo.x()) * ppm) + 1, H = static_cast<int>((hi.y() - lo.y()) * ppm) + 1;
+  const int text_h = 22 * static_cast<int>(notes.size());
+  const int W = static_cast<int>((hi.x() - lo.x()) * ppm) + 1;
+  const int H_map = static_cast<int>((hi.y() - lo.y()) * ppm) + 1;
+  const int H = H_map + text_h;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](const Eigen::Vector2d& p) {
     return cv::Point(static_cast<int>((p.x() - lo.x()) * ppm), static_cast<int>((hi.y() - p.y()) * ppm));
@@ -151,12 +177,28 @@ void writeOverlayPng(const std::vector<const StaticEnvironment*>& envs, const st
   }
   const cv::Scalar palette[] = {{200, 80, 0},  {0, 120, 240}, {40, 160, 40},  {0, 0, 200},
                                 {160, 60, 160}, {0, 180, 200}, {120, 120, 0}, {90, 90, 90}};
+  auto pale = [](const cv::Scalar& c) {
+    return cv::Scalar(c[0] + 0.65 * (255 - c[0]), c[1] + 0.65 * (255 - c[1]), c[2] + 0.65 * (255 - c[2]));
+  };
+  // Alternatives first (pale, underneath), then the chosen poses.
+  for (std::size_t s = 0; s < envs.size(); ++s) {
+    const cv::Scalar col = pale(palette[s % 8]);
+    for (const auto& a : alts[s]) {
+      for (const auto& p : envs[s]->points) cv::circle(img, px(a * p), 1, col, cv::FILLED);
+    }
+  }
   for (std::size_t s = 0; s < envs.size(); ++s) {
     const cv::Scalar col = palette[s % 8];
     for (const auto& p : envs[s]->points) cv::circle(img, px(T[s] * p), 1, col, cv::FILLED);
   }
   for (std::size_t s = 0; s < envs.size(); ++s) {
     const cv::Scalar col = palette[s % 8];
+    for (const auto& a : alts[s]) {
+      const cv::Point c = px(a.translation());
+      cv::circle(img, c, 6, col, 1);
+      cv::line(img, c, px(a * Eigen::Vector2d(0.5, 0.0)), col, 1);
+      cv::putText(img, names[s] + "?", c + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.5, col, 1, cv::LINE_AA);
+    }
     const cv::Point c = px(T[s].translation());
     cv::circle(img, c, 6, col, 2);
     cv::line(img, c, px(T[s] * Eigen::Vector2d(0.5, 0.0)), col, 2);
@@ -165,9 +207,13 @@ void writeOverlayPng(const std::vector<const StaticEnvironment*>& envs, const st
                 cv::LINE_AA);
   }
   // 1 m scale bar.
-  cv::line(img, cv::Point(10, H - 15), cv::Point(10 + static_cast<int>(ppm), H - 15), cv::Scalar(0, 0, 0), 2);
-  cv::putText(img, "1 m", cv::Point(14 + static_cast<int>(ppm), H - 10), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+  cv::line(img, cv::Point(10, H_map - 15), cv::Point(10 + static_cast<int>(ppm), H_map - 15), cv::Scalar(0, 0, 0), 2);
+  cv::putText(img, "1 m", cv::Point(14 + static_cast<int>(ppm), H_map - 10), cv::FONT_HERSHEY_SIMPLEX, 0.45,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  for (std::size_t k = 0; k < notes.size(); ++k) {
+    cv::putText(img, notes[k], cv::Point(10, H_map + 16 + 22 * static_cast<int>(k)), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 200), 1, cv::LINE_AA);
+  }
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
   if (!cv::imwrite(path, img)) throw InputError("cannot write " + path);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "calibration/calibrator.h"
 #include "calibration/static_environment.h"
 #include "geometry/pose2.h"
 
@@ -35,9 +36,13 @@ FusedMapFiles writeFusedMap(const std::vector<const StaticEnvironment*>& envs,
                             double resolution_m = 0.05);
 
 /// PNG of every sensor's static points in the site frame, one colour per
-/// sensor, with each sensor's pose and name, a 1 m grid and a legend.
+/// sensor, with each sensor's pose and name, a 1 m grid and a legend. With
+/// `quality` (one per sensor), the poses of an ambiguous sensor that are not
+/// ruled out (up to 3) are drawn too, its points pale and its name with a
+/// question mark, and every sensor that is not well constrained gets a line
+/// at the bottom saying so and what to record.
 void writeOverlayPng(const std::vector<const StaticEnvironment*>& envs, const std::vector<std::string>& names,
                      const std::vector<geometry::Pose2>& T_site_sensor, const std::string& path,
-                     int max_side_px = 1400);
+                     int max_side_px = 1400, const std::vector<SensorQuality>* quality = nullptr);
 
 }  // namespace laflector::calibration

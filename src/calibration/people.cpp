@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace laflector::calibration {
 
@@ -175,6 +176,97 @@ PeopleMatch matchPeople(const std::vector<CentroidPair>& pairs, const PeopleOpti
     }
   }
   return out;
+}
+
+PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks) {
+  struct Row {
+    int64_t t;
+    Eigen::Vector2d p, v;
+    int track;
+  };
+  std::vector<Row> rows;
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const Tracklet& tr = tracks[k];
+    const std::size_t n = tr.stamp_ns.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t lo = i > 0 ? i - 1 : i, hi = i + 1 < n ? i + 1 : i;
+      const double dt = static_cast<double>(tr.stamp_ns[hi] - tr.stamp_ns[lo]) * 1e-9;
+      const Eigen::Vector2d v = dt > 0 ? Eigen::Vector2d((tr.position_m[hi] - tr.position_m[lo]) / dt)
+                                       : Eigen::Vector2d(0, 0);
+      rows.push_back({tr.stamp_ns[i], tr.position_m[i], v, static_cast<int>(k)});
+    }
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
+  PeopleSamples out;
+  std::vector<double> ranges;
+  for (const auto& r : rows) {
+    out.stamp_ns.push_back(r.t);
+    out.position_m.push_back(r.p);
+    out.velocity_mps.push_back(r.v);
+    out.track.push_back(r.track);
+    ranges.push_back(r.p.norm());
+  }
+  if (!ranges.empty()) {
+    const std::size_t k = ranges.size() * 9 / 10;
+    std::nth_element(ranges.begin(), ranges.begin() + static_cast<long>(k), ranges.end());
+    out.detect_range_m = ranges[k];
+  }
+  return out;
+}
+
+namespace {
+
+// One way: a's samples (subsampled) tested in b's view.
+void evidenceOneWay(const PeopleSamples& a, const StaticEnvironment& env_b, const PeopleSamples& b,
+                    const Pose2& T_b_a, const PeopleOptions& o, PeopleEvidence& ev,
+                    std::map<std::pair<int, int>, int>& agreeing) {
+  if (a.size() == 0 || env_b.beams() == 0) return;
+  const int64_t dt = static_cast<int64_t>(o.evidence_dt_s * 1e9);
+  const double step = std::max(1.0, static_cast<double>(a.size()) / std::max(1, o.evidence_max_samples));
+  const double range = std::min(o.moving.max_range_m - 0.5, b.detect_range_m);
+  for (double f = 0.0; f < static_cast<double>(a.size()); f += step) {
+    const std::size_t k = static_cast<std::size_t>(f);
+    const Eigen::Vector2d q = T_b_a * a.position_m[k];
+    const double d = q.norm();
+    if (d < 0.3 || d > range) continue;
+    const double r = env_b.staticRangeAt(std::atan2(q.y(), q.x()));
+    if (!std::isfinite(r) || d > r - o.evidence_free_margin_m) continue;
+    ++ev.expected;
+    const Eigen::Vector2d v = T_b_a.rotation() * a.velocity_mps[k];
+    const int64_t t = a.stamp_ns[k];
+    auto it = std::lower_bound(b.stamp_ns.begin(), b.stamp_ns.end(), t - dt);
+    for (std::size_t i = static_cast<std::size_t>(it - b.stamp_ns.begin()); i < b.size() && b.stamp_ns[i] <= t + dt;
+         ++i) {
+      if ((b.position_m[i] - q).norm() < o.evidence_distance_m &&
+          (b.velocity_mps[i] - v).norm() < o.evidence_speed_mps) {
+        ++ev.agree;
+        ++agreeing[{a.track[k], b.track[i]}];
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+PeopleEvidence peopleEvidence(const StaticEnvironment& env_a, const PeopleSamples& a, const Pose2& T_site_a,
+                              const StaticEnvironment& env_b, const PeopleSamples& b, const Pose2& T_site_b,
+                              const PeopleOptions& o) {
+  PeopleEvidence ev;
+  const Pose2 T_b_a = T_site_b.inverse() * T_site_a;
+  std::map<std::pair<int, int>, int> ab, ba;
+  evidenceOneWay(a, env_b, b, T_b_a, o, ev, ab);
+  evidenceOneWay(b, env_a, a, T_b_a.inverse(), o, ev, ba);
+  // A person seen by both: a tracklet pair agreeing either way.
+  std::set<std::pair<int, int>> shared;
+  for (const auto& [k, n] : ab) {
+    if (n >= o.shared_person_samples) shared.insert(k);
+  }
+  for (const auto& [k, n] : ba) {
+    if (n >= o.shared_person_samples) shared.insert({k.second, k.first});
+  }
+  ev.shared_people = static_cast<int>(shared.size());
+  return ev;
 }
 
 }  // namespace laflector::calibration

@@ -24,6 +24,13 @@ struct PeopleOptions {
   double inlier_distance_m = 0.2;  ///< pair agreement in RANSAC and gating [m]
   int min_inliers = 15;            ///< fewer agreeing pairs: no people estimate
   double ambiguity_ratio = 0.8;    ///< second-best distinct hypothesis above this share: ambiguous
+  // Evidence of a pose hypothesis from people (peopleEvidence()):
+  double evidence_distance_m = 0.35;  ///< the other sensor saw a person within this [m]
+  double evidence_speed_mps = 0.8;    ///< ... moving the same way (velocity difference below this) [m/s]
+  double evidence_dt_s = 0.1;         ///< ... at most this much earlier or later [s]
+  double evidence_free_margin_m = 0.3;///< expected only this far in front of the other's wall [m]
+  int evidence_max_samples = 400;     ///< samples per sensor tested (evenly subsampled)
+  int shared_person_samples = 5;      ///< agreeing samples that make a tracklet pair one shared person
 };
 
 /// One short track of a moving cluster, sensor frame, increasing stamps.
@@ -66,6 +73,45 @@ struct PeopleMatch {
 /// how many pairs agree within inlier_distance_m; the best is refitted on its
 /// inliers.
 PeopleMatch matchPeople(const std::vector<CentroidPair>& pairs, const PeopleOptions& options = {});
+
+/// Every tracklet sample of one sensor in time order with its velocity
+/// (central difference along its tracklet), sensor frame.
+struct PeopleSamples {
+  std::vector<int64_t> stamp_ns;
+  std::vector<Eigen::Vector2d> position_m;
+  std::vector<Eigen::Vector2d> velocity_mps;
+  std::vector<int> track;  ///< index of the tracklet
+  /// How far this sensor demonstrably tracks people: the 90th percentile of
+  /// its samples' ranges (legs get too few beams farther out) [m].
+  double detect_range_m = 0.0;
+  std::size_t size() const { return stamp_ns.size(); }
+};
+PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks);
+
+/// What people say about the relative placement of two sensors (Glas et
+/// al.): a person one sensor tracks where the other sees open floor (in its
+/// field of view, in front of its static surface, within the range it tracks
+/// people at) is
+/// `expected` there; it `agree`s when the other saw a person at that place
+/// and moment moving the same way. A wrong pose (a corridor's mirror, a copy
+/// slid along it) puts people where the other sees nobody.
+struct PeopleEvidence {
+  int expected = 0;
+  int agree = 0;
+  int shared_people = 0;  ///< tracklet pairs agreeing in >= shared_person_samples samples
+  double rate() const { return expected > 0 ? static_cast<double>(agree) / expected : 0.0; }
+  PeopleEvidence& operator+=(const PeopleEvidence& o) {
+    expected += o.expected;
+    agree += o.agree;
+    shared_people += o.shared_people;
+    return *this;
+  }
+};
+
+/// Both ways: a's people into b's view and b's into a's.
+PeopleEvidence peopleEvidence(const StaticEnvironment& env_a, const PeopleSamples& a, const geometry::Pose2& T_site_a,
+                              const StaticEnvironment& env_b, const PeopleSamples& b, const geometry::Pose2& T_site_b,
+                              const PeopleOptions& options = {});
 
 /// Least-squares rigid transform T with a[k] ~ T * b[k] (2-D Kabsch).
 geometry::Pose2 rigidFit(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);

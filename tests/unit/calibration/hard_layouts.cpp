@@ -1,0 +1,283 @@
+#include "hard_layouts.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <map>
+#include <stdexcept>
+
+#include "calibration/landscape.h"
+#include "sim/rng.h"
+#include "sim/simulate.h"
+#include "sim/world.h"
+
+namespace laflector::calibration::hard {
+namespace {
+
+using geometry::Pose2;
+
+sim::Obstacle pillar(const Eigen::Vector2d& c, double r) {
+  sim::Obstacle o;
+  o.kind = sim::Obstacle::Kind::kCircle;
+  o.name = "pillar";
+  o.center = c;
+  o.radius_m = r;
+  o.height_m = 3.0;
+  return o;
+}
+
+sim::Obstacle box(const Eigen::Vector2d& c, const Eigen::Vector2d& size, double yaw) {
+  sim::Obstacle o;
+  o.kind = sim::Obstacle::Kind::kBox;
+  o.name = "box";
+  o.center = c;
+  o.size_m = size;
+  o.yaw_rad = yaw;
+  o.height_m = 1.5;
+  return o;
+}
+
+// A closed rectangle. The door is only a counting line for the site file
+// (no gap in the wall, which would break the symmetry these layouts need).
+void rectangle(sim::World& w, double width, double depth) {
+  w.walls.push_back({{0, 0}, {width, 0}, {width, depth}, {0, depth}, {0, 0}});
+  w.doors.push_back({"door", {0, 0.5 * depth + 0.45}, {0, 0.5 * depth - 0.45}});
+  w.zones.push_back({"room", {{0, 0}, {width, 0}, {width, depth}, {0, depth}}});
+}
+
+sim::SensorSpec sensor(const std::string& name, const Eigen::Vector2d& p, double yaw, double range_m,
+                       double fov_deg, sim::Rng& r) {
+  sim::SensorSpec s;
+  s.name = name;
+  s.topic = "/" + name + "/scan";
+  s.pose = Pose2(p.x(), p.y(), yaw);
+  s.fov_deg = fov_deg;
+  s.resolution_deg = r.bernoulli(0.5) ? 0.5 : 0.25;
+  s.rate_hz = r.bernoulli(0.5) ? 10.0 : 15.0;
+  s.phase_s = r.uniform(0.0, 1.0 / s.rate_hz);
+  s.range_max_m = range_m;
+  s.range_sigma_m = 0.01;
+  s.mount_height_m = r.uniform(0.2, 0.3);
+  return s;
+}
+
+Eigen::Vector2d freePoint(sim::Rng& r, const sim::World& w, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                          double margin) {
+  Eigen::Vector2d p = 0.5 * (lo + hi);
+  for (int i = 0; i < 500; ++i) {
+    p = {r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y())};
+    if (w.clearance(p) >= margin) return p;
+  }
+  return p;
+}
+
+// Where people may walk: inside the walls with 0.5 m to spare.
+void addPeople(sim::Scenario& sc, sim::Rng& r, Walks walks, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const int n_sensors = static_cast<int>(sc.sensors.size());
+  for (int id = 1; id <= 3; ++id) {
+    sim::Person person;
+    person.id = id;
+    person.gait_phase0_rad = r.uniform(0.0, 2.0 * M_PI);
+    // Near sensor k, 0.6-1.5 m in front of it, kept inside the walls.
+    auto nearSensor = [&](int k) {
+      const Pose2& T = sc.sensors[static_cast<std::size_t>(k)].pose;
+      for (int tries = 0; tries < 200; ++tries) {
+        const double a = T.yaw + r.uniform(-1.2, 1.2), d = r.uniform(0.6, 1.5);
+        Eigen::Vector2d p(T.x + d * std::cos(a), T.y + d * std::sin(a));
+        p = p.cwiseMax(lo).cwiseMin(hi);
+        if (sc.world.clearance(p) >= 0.5) return p;
+      }
+      return freePoint(r, sc.world, lo, hi, 0.5);
+    };
+    Eigen::Vector2d start;
+    int a = (id - 1) % n_sensors, b = id % n_sensors;
+    if (walks == Walks::kBetween) {
+      start = nearSensor(a);
+    } else {
+      start = freePoint(r, sc.world, lo, hi, 0.5);
+    }
+    sim::PathBuilder pb(start, r.uniform(0.0, 2.0));
+    bool to_b = true;
+    while (pb.time() < sc.duration_s) {
+      Eigen::Vector2d next;
+      if (walks == Walks::kBetween) {
+        next = nearSensor(to_b ? b : a);
+        to_b = !to_b;
+      } else {
+        next = freePoint(r, sc.world, lo, hi, 0.5);
+        if ((next - pb.position()).norm() < 2.0) continue;
+      }
+      pb.walkTo(next, r.uniform(0.9, 1.4));
+    }
+    person.phases = pb.build();
+    sc.people.push_back(person);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& layoutNames() {
+  static const std::vector<std::string> names{"corridor_22", "corridor_16", "hall_24",
+                                              "hall_18",     "mirror_room", "little_shared"};
+  return names;
+}
+
+sim::Scenario makeHardLayout(const std::string& name, int run, Walks walks) {
+  sim::Scenario sc;
+  sc.name = name;
+  sc.run = run;
+  uint64_t layout_seed = 0;
+  for (char c : name) layout_seed = layout_seed * 131 + static_cast<unsigned char>(c);
+  sc.seed = sim::mixSeed(layout_seed, static_cast<uint64_t>(run));
+  sc.rng_seed = sim::mixSeed(sc.seed, walks == Walks::kBetween ? 2 : 1);
+  sc.duration_s = 40.0;
+  sc.gt_rate_hz = 10.0;
+  sim::Rng r(sc.seed);
+  sim::World& w = sc.world;
+  w.name = name;
+  auto yaw = [&] { return r.uniform(-M_PI, M_PI); };
+  Eigen::Vector2d lo, hi;
+  if (name == "corridor_22" || name == "corridor_16") {
+    // Plain walls, closed ends: the same from both ends. corridor_22's
+    // sensors see one end each (20 m range); corridor_16's (10 m) see no
+    // far end: the walls slide along the axis.
+    const bool l = name == "corridor_22";
+    const double len = l ? 22.0 : 16.0, wid = l ? 2.2 : 3.0, range = l ? 20.0 : 10.0;
+    rectangle(w, len, wid);
+    const double xs[3] = {r.uniform(1.2, 2.2), 0.5 * len + r.uniform(-1.0, 1.0), len - r.uniform(1.2, 2.2)};
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p(xs[k], r.uniform(0.4, wid - 0.4));
+      sc.sensors.push_back(sensor("lidar_" + std::string(1, static_cast<char>('a' + k)), p, yaw(), range, 270.0, r));
+    }
+    lo = {0.5, 0.5};
+    hi = {len - 0.5, wid - 0.5};
+  } else if (name == "hall_24" || name == "hall_18") {
+    const bool big = name == "hall_24";
+    const double W = big ? 24.0 : 18.0, D = big ? 18.0 : 14.0;
+    rectangle(w, W, D);
+    const int pillars = big ? 3 : 4;
+    for (int k = 0; k < pillars; ++k) {
+      w.obstacles.push_back(pillar({r.uniform(3.0, W - 3.0), r.uniform(3.0, D - 3.0)}, r.uniform(0.2, 0.35)));
+    }
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p = freePoint(r, w, {2.0, 2.0}, {W - 2.0, D - 2.0}, 0.8);
+      sc.sensors.push_back(sensor("lidar_" + std::string(1, static_cast<char>('a' + k)), p, yaw(), 20.0,
+                                  r.bernoulli(0.5) ? 360.0 : 270.0, r));
+    }
+    lo = {1.0, 1.0};
+    hi = {W - 1.0, D - 1.0};
+  } else if (name == "mirror_room") {
+    // A 12 x 8 m room whose furniture repeats under a half turn about the
+    // centre: every pose has an exact twin.
+    const double W = 12.0, D = 8.0;
+    rectangle(w, W, D);
+    const Eigen::Vector2d c(0.5 * W, 0.5 * D);
+    const Eigen::Vector2d p1(3.0, 2.2), b1(3.5, 5.6);
+    w.obstacles.push_back(pillar(p1, 0.25));
+    w.obstacles.push_back(pillar(2 * c - p1, 0.25));
+    w.obstacles.push_back(box(b1, {1.6, 0.6}, 0.0));
+    w.obstacles.push_back(box(2 * c - b1, {1.6, 0.6}, 0.0));
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p = freePoint(r, w, {0.6, 0.6}, {W - 0.6, D - 0.6}, 0.6);
+      sc.sensors.push_back(sensor("lidar_" + std::string(1, static_cast<char>('a' + k)), p, yaw(), 15.0, 270.0, r));
+    }
+    lo = {0.6, 0.6};
+    hi = {W - 0.6, D - 0.6};
+  } else if (name == "little_shared") {
+    // A 20 x 16 m hall; three short-range sensors on three walls, looking
+    // in: each sees its own wall and a pillar or two, the floor between
+    // them is what they share.
+    const double W = 20.0, D = 16.0;
+    rectangle(w, W, D);
+    for (int k = 0; k < 3; ++k) {
+      w.obstacles.push_back(pillar({r.uniform(4.0, W - 4.0), r.uniform(4.0, D - 4.0)}, r.uniform(0.2, 0.3)));
+    }
+    const Eigen::Vector2d ps[3] = {{0.4, r.uniform(5.0, 11.0)}, {r.uniform(7.0, 13.0), 0.4}, {W - 0.4, r.uniform(5.0, 11.0)}};
+    const double yaws[3] = {0.0, 0.5 * M_PI, M_PI};
+    for (int k = 0; k < 3; ++k) {
+      sc.sensors.push_back(sensor("lidar_" + std::string(1, static_cast<char>('a' + k)), ps[k],
+                                  yaws[k] + r.uniform(-0.3, 0.3), 12.0, 180.0, r));
+    }
+    lo = {1.0, 1.0};
+    hi = {W - 1.0, D - 1.0};
+  } else {
+    throw std::invalid_argument("unknown hard layout '" + name + "'");
+  }
+  addPeople(sc, r, walks, lo, hi);
+  return sc;
+}
+
+LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const CalibrationOptions& options) {
+  const std::clock_t c0 = std::clock();
+  LayoutOutcome out;
+  out.layout = name;
+  out.run = run;
+  out.walks = walks;
+  const sim::Scenario sc = makeHardLayout(name, run, walks);
+  const sim::SimOutput sim_out = sim::simulate(sc);
+  std::map<std::string, SensorRecording> by;
+  for (const auto& s : sim_out.scans) {
+    auto& rec = by[s.sensor];
+    rec.sensor = s.sensor;
+    rec.scans.push_back(s);
+  }
+  std::vector<SensorRecording> recs;
+  std::vector<Pose2> truth;
+  for (const auto& spec : sc.sensors) {
+    recs.push_back(std::move(by[spec.name]));
+    truth.push_back(spec.pose);
+  }
+  CalibrationOptions o = options;
+  o.pinned_sensor = sc.sensors.front().name;
+  o.pinned_pose = truth[0];
+  std::vector<std::unique_ptr<SensorModel>> models;
+  out.result = calibrate(recs, o, &models);
+  if (std::getenv("CALIB_DEBUG")) {
+    // The landscape at the truth next to the chosen pose (debugging aid).
+    const JointScorer js(models, o);
+    std::vector<bool> placed(truth.size(), true);
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+      const auto& q = out.result.quality[i];
+      const auto& T = out.result.T_site_sensor;
+      std::vector<bool> mv(truth.size(), false);
+      mv[i] = true;
+      const Pose2 at_truth = T[0] * truth[0].inverse() * truth[i];
+      const auto ec = js.evaluate(mv, Pose2(), T, placed);
+      const auto et = js.evaluate(mv, at_truth * T[i].inverse(), T, placed);
+      std::printf("  %s fov %.0f range %.0f true (%.2f %.2f %.1f) points %zu samples %zu\n", sc.sensors[i].name.c_str(),
+                  sc.sensors[i].fov_deg, sc.sensors[i].range_max_m, truth[i].x, truth[i].y,
+                  geometry::radToDeg(truth[i].yaw), models[i]->env.points.size(), models[i]->samples.size());
+      std::printf("  %s chosen walls %.0f/%d people %d/%d shared %d | truth walls %.0f/%d people %d/%d shared %d | %s\n",
+                  sc.sensors[i].name.c_str(), ec.walls.matched, ec.walls.conflicts, ec.people.agree,
+                  ec.people.expected, ec.people.shared_people, et.walls.matched, et.walls.conflicts, et.people.agree,
+                  et.people.expected, et.people.shared_people, q.warning.c_str());
+      for (std::size_t m = 0; m < truth.size(); ++m) {
+        if (m == i) continue;
+        const PeopleEvidence pe = js.pairPeople(static_cast<int>(m), T[m], static_cast<int>(i), T[i]);
+        std::printf("    pair %s-%s people %d/%d shared %d\n", sc.sensors[m].name.c_str(), sc.sensors[i].name.c_str(),
+                    pe.agree, pe.expected, pe.shared_people);
+      }
+      for (const auto& h : q.alternatives) {
+        std::printf("    alt (%.2f %.2f %.1f) walls %.0f/%d people %d/%d ruled_out %d %s\n", h.T_site_sensor.x,
+                    h.T_site_sensor.y, geometry::radToDeg(h.T_site_sensor.yaw), h.matched_points, h.conflicts,
+                    h.people.agree, h.people.expected, h.ruled_out_by_people ? 1 : 0, h.relation.c_str());
+      }
+    }
+  }
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    const Pose2 e = out.result.T_site_sensor[0].inverse() * out.result.T_site_sensor[i];
+    const Pose2 t = truth[0].inverse() * truth[i];
+    SensorOutcome so;
+    so.sensor = sc.sensors[i].name;
+    so.error_m = std::hypot(e.x - t.x, e.y - t.y);
+    so.error_deg = std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw)));
+    so.well_constrained = out.result.quality[i].well_constrained;
+    so.verdict = out.result.quality[i].verdict;
+    out.sensors.push_back(so);
+  }
+  out.cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  return out;
+}
+
+}  // namespace laflector::calibration::hard
