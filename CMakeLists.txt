@@ -28,6 +28,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# Install layout: apps in bin/, shipped data in share/laflector/ (common/data_path.h).
+include(GNUInstallDirs)
+set(LAFLECTOR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/laflector)
 include(LaflectorHelpers)
 include(LaflectorDependencies)
 
@@ -52,3 +55,6 @@ endif()
 if(LAFLECTOR_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# cmake --install, systemd units, CPack (.deb).
+include(LaflectorInstall)

@@ -29,12 +29,14 @@ function(laflector_add_library name)
   target_compile_options(laflector_${name} PRIVATE ${LAFLECTOR_WARNINGS})
 endfunction()
 
-# laflector_add_app(<name> SOURCES ... [DEPS ...]) -> build/bin/laflector-<name>
+# laflector_add_app(<name> SOURCES ... [DEPS ...]) -> build/bin/laflector-<name>, installed to bin/
 function(laflector_add_app name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(laflector-${name} ${ARG_SOURCES})
   target_link_libraries(laflector-${name} PRIVATE ${ARG_DEPS})
   target_compile_options(laflector-${name} PRIVATE ${LAFLECTOR_WARNINGS})
+  # Every app is installed; its data it finds through common/data_path.h.
+  install(TARGETS laflector-${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 # laflector_add_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s])

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", o.lcm_url, "LCM URL to read TRACKS and STATUS_* from (default: LCM's)");
   app.add_option("--listen", o.listen, "HOST:PORT to serve on (default 127.0.0.1:8080; non-local needs --token)");
   app.add_option("--token", o.token, "required in every request (?token= or Authorization: Bearer)");
-  app.add_option("--assets", o.asset_dir, "folder of the page's files (default: installed, else the source tree's web/)");
+  app.add_option("--assets", o.asset_dir, "folder of the page's files (default: the shipped web/, see common/data_path.h)");
   app.add_option("--options", o.options_path, "analytics options YAML (AnalyticsOptions keys)");
   app.add_option("--chart-step", o.chart_step_s, "occupancy chart: one point per this many seconds (default 10)");
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0 = until Ctrl-C)");

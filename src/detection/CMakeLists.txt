@@ -4,5 +4,3 @@ laflector_add_library(detection
           cnn_detector.cpp
   DEPS laflector::mapping laflector::sensors laflector::site laflector::common laflector::lcm_types Eigen3::Eigen
        opencv_core opencv_ml opencv_imgproc opencv_dnn)
-# Where the shipped models of the learned detectors are (defaultModelPath).
-target_compile_definitions(laflector_detection PRIVATE LAFLECTOR_MODEL_DIR="${PROJECT_SOURCE_DIR}/maps/models")

@@ -1,14 +1,11 @@
 // makePersonDetector: the one place that maps a detector name to its class.
 #include <cmath>
 
+#include "common/data_path.h"
 #include "common/error.h"
 #include "detection/cnn_detector.h"
 #include "detection/person_detector.h"
 #include "detection/trees_detector.h"
-
-#ifndef LAFLECTOR_MODEL_DIR
-#define LAFLECTOR_MODEL_DIR "maps/models"
-#endif
 
 namespace laflector::detection {
 
@@ -28,8 +25,8 @@ void checkPersonDetectorName(const std::string& name) {
 }
 
 std::string defaultModelPath(const std::string& name) {
-  if (name == "trees") return std::string(LAFLECTOR_MODEL_DIR) + "/trees_legs.yml.gz";
-  if (name == "cnn") return std::string(LAFLECTOR_MODEL_DIR) + "/petra_cnn.onnx";
+  if (name == "trees") return dataPath("models/trees_legs.yml.gz");
+  if (name == "cnn") return dataPath("models/petra_cnn.onnx");
   return "";
 }
 

@@ -119,8 +119,9 @@ std::unique_ptr<PersonDetector> makePersonDetector(const std::string& name, cons
 std::vector<std::string> personDetectorNames();
 /// Throws the ConfigError of makePersonDetector for an unknown name (loads nothing).
 void checkPersonDetectorName(const std::string& name);
-/// The model shipped for a learned detector (maps/models/ in the source tree),
-/// "" for detectors without a model.
+/// The model shipped for a learned detector (dataPath("models/..."): maps/models/
+/// from the build tree, share/laflector/models/ installed), "" for detectors
+/// without a model.
 std::string defaultModelPath(const std::string& name);
 
 }  // namespace laflector::detection

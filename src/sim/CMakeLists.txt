@@ -1,8 +1,6 @@
 laflector_add_library(sim
   SOURCES world.cpp raycast.cpp person.cpp scenario.cpp trajectories.cpp simulate.cpp
   DEPS laflector::sensors laflector::site laflector::common laflector::geometry laflector::lcm_types Eigen3::Eigen)
-# Built-in worlds are read from the source tree (LAFLECTOR_MAPS_DIR overrides at run time).
-target_compile_definitions(laflector_sim PRIVATE LAFLECTOR_SIM_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 # scans.bag is written once sensors::Ros1BagWriter is implemented.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/sensors/ros1_bag_writer.cpp)
   target_compile_definitions(laflector_sim PRIVATE LAFLECTOR_SIM_HAVE_BAG=1)

@@ -8,15 +8,12 @@
 #include <set>
 #include <sstream>
 
+#include "common/data_path.h"
 #include "common/error.h"
 #include "common/strict_yaml.h"
 #include "geometry/polygon.h"
 #include "geometry/pose2.h"
 #include "sim/rng.h"
-
-#ifndef LAFLECTOR_SIM_MAPS_DIR
-#define LAFLECTOR_SIM_MAPS_DIR "maps"
-#endif
 
 namespace laflector::sim {
 namespace {
@@ -375,8 +372,8 @@ World makeProceduralWorld(uint64_t seed, double width, double depth) {
 
 std::string builtinWorldPath(const std::string& name) {
   const char* env = std::getenv("LAFLECTOR_MAPS_DIR");
-  const std::string dir = env && *env ? env : LAFLECTOR_SIM_MAPS_DIR;
-  return dir + "/" + name + "/world.yaml";
+  if (env && *env) return std::string(env) + "/" + name + "/world.yaml";
+  return dataPath(name + "/world.yaml");
 }
 
 }  // namespace laflector::sim

@@ -111,8 +111,9 @@ void saveWorld(const World& world, const std::string& path);
 /// free corridor around the walls; deterministic given `seed`.
 World makeProceduralWorld(uint64_t seed, double width_m = 8.0, double depth_m = 6.0);
 
-/// maps/<name>/world.yaml under the source tree (LAFLECTOR_MAPS_DIR, else
-/// the compiled-in source path).
+/// <name>/world.yaml under LAFLECTOR_MAPS_DIR when set, else the shipped
+/// dataPath(name + "/world.yaml") (maps/ from the build tree, share/laflector/
+/// installed).
 std::string builtinWorldPath(const std::string& name);
 
 }  // namespace laflector::sim

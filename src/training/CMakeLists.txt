@@ -2,4 +2,3 @@ laflector_add_library(training
   SOURCES training_data.cpp train_app.cpp train_cnn.cpp
   DEPS laflector::cnn_data laflector::detection laflector::eval laflector::sim laflector::mapping laflector::sensors laflector::common
        CLI11::CLI11)
-target_compile_definitions(laflector_training PRIVATE LAFLECTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

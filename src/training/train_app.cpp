@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/data_path.h"
 #include "common/error.h"
 
 namespace laflector::training {
@@ -17,7 +18,7 @@ void addTrainFlags(CLI::App& app, TrainArgs& a) {
                   "training part of the labelled real recordings, the static real recordings and simulated scenes.");
   app.add_option("--detector", a.detector, "trees | cnn")->capture_default_str();
   app.add_option("--data", a.data_dir, "folder of the real recordings (ros1/, labels/)")->capture_default_str();
-  app.add_option("--out", a.out, "model file to write (default: the shipped model in maps/models/)");
+  app.add_option("--out", a.out, "model file to write (default, from the build tree: the shipped model in maps/models/)");
   app.add_option("--listing", a.listing, "write the training data listing and figures to this file");
   app.add_flag("!--no-real", a.real, "simulated scenes only");
   app.add_option("--sim", a.sim_scenarios, "simulated scenarios (run 1 of each; none: --sim '')")->capture_default_str();
@@ -37,6 +38,7 @@ int runTrainApp(const TrainArgs& a, std::ostream& out) {
 }
 
 int trainTrees(const TrainArgs& a, std::ostream& out) {
+  if (a.out.empty()) requireBuildTree("laflector-train without --out (it rewrites the shipped model)");
   std::vector<Sample> all;
   std::ostringstream listing;
   std::map<std::string, std::pair<std::size_t, std::size_t>> per_source;  // positives, negatives

@@ -6,13 +6,10 @@
 #include <ostream>
 
 #include "cnn_data/training_export.h"
+#include "common/data_path.h"
 #include "common/error.h"
 #include "detection/person_detector.h"
 #include "training/train_app.h"
-
-#ifndef LAFLECTOR_SOURCE_DIR
-#define LAFLECTOR_SOURCE_DIR "."
-#endif
 
 namespace laflector::training {
 
@@ -31,12 +28,12 @@ int trainCnn(const TrainArgs& a, std::ostream& out) {
   o.out_dir = a.cnn_data_dir;
   const cnn_data::ExportSummary sum = cnn_data::exportTrainingData(o);
   out << sum.text;
+  if (a.out.empty()) requireBuildTree("laflector-train without --out (it rewrites the shipped model)");
   const std::string model = a.out.empty() ? detection::defaultModelPath("cnn") : a.out;
-  const std::string source = LAFLECTOR_SOURCE_DIR;
-  std::string cmd = python + " " + shellQuoted(source + "/scripts/train_cnn.py") + " --data " + shellQuoted(o.out_dir) +
+  std::string cmd = python + " " + shellQuoted(dataPath("scripts/train_cnn.py")) + " --data " + shellQuoted(o.out_dir) +
                     " --out " + shellQuoted(model) + " --steps " + std::to_string(a.cnn_steps);
   // The shipped model's reference pair (tests/data/cnn) goes with it.
-  if (a.out.empty()) cmd += " --reference " + shellQuoted(source + "/tests/data/cnn");
+  if (a.out.empty()) cmd += " --reference " + shellQuoted(sourceTreePath("tests/data/cnn"));
   out << "running: " << cmd << "\n" << std::flush;
   if (std::system(cmd.c_str()) != 0) throw InputError("laflector-train: training script failed: " + cmd);
   out << "wrote " << model << " and " << std::filesystem::path(model).replace_extension(".txt").string() << "\n";

@@ -3,5 +3,3 @@ laflector_add_library(web
   SOURCES dashboard_state.cpp web_server.cpp assets.cpp web_app.cpp
   DEPS laflector::report laflector::analytics laflector::mapping laflector::site laflector::lcm_types
        Boost::headers Threads::Threads nlohmann_json::nlohmann_json)
-# The page's files in the source tree (a build-tree run); installs use PREFIX/share/laflector/web.
-target_compile_definitions(laflector_web PRIVATE LAFLECTOR_WEB_SOURCE_DIR="${PROJECT_SOURCE_DIR}/web")

@@ -4,11 +4,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include "common/data_path.h"
 #include "common/error.h"
-
-#ifndef LAFLECTOR_WEB_SOURCE_DIR
-#define LAFLECTOR_WEB_SOURCE_DIR ""
-#endif
 
 namespace laflector::web {
 
@@ -22,13 +19,9 @@ std::string webAssetDir(const std::string& explicit_dir) {
   };
   if (!explicit_dir.empty()) return check(explicit_dir, "--assets");
   if (const char* env = std::getenv("LAFLECTOR_WEB_DIR"); env && *env) return check(env, "LAFLECTOR_WEB_DIR");
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "laflector" / "web";
-    if (fs::is_regular_file(installed / "index.html", ec)) return installed.string();
-  }
-  return check(LAFLECTOR_WEB_SOURCE_DIR, "source tree");
+  // The shipped page (common/data_path.h): the source tree's web/ from the
+  // build tree, PREFIX/share/laflector/web installed, never the source tree then.
+  return check(dataPath("web"), describeDataRoot());
 }
 
 }  // namespace laflector::web

@@ -7,9 +7,9 @@
 
 namespace laflector::web {
 
-/// The first of: `explicit_dir` (--assets); $LAFLECTOR_WEB_DIR;
-/// PREFIX/share/laflector/web when the running program is PREFIX/bin/<app>;
-/// the source tree's web/ (a build-tree run). Throws ConfigError when the
+/// The first of: `explicit_dir` (--assets); $LAFLECTOR_WEB_DIR; the shipped
+/// dataPath("web") (the source tree's web/ for a build-tree run,
+/// PREFIX/share/laflector/web for an installed PREFIX/bin/<app>). Throws ConfigError when the
 /// folder chosen has no index.html, naming it.
 std::string webAssetDir(const std::string& explicit_dir = "");
 

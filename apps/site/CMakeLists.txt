@@ -1,0 +1,1 @@
+laflector_add_app(site SOURCES main.cpp DEPS laflector::site_runner)
