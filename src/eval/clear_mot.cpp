@@ -20,6 +20,7 @@ ClearMotResult computeClearMot(const Sequence& seq, const MatchOptions& options)
   std::vector<char> matched_before(np, 0);   // for fragmentations
   std::vector<char> missed_since_match(np, 0);
   std::vector<std::map<int, int64_t>> per_track(np);
+  std::map<int, int> track_last_person;      // dense track -> person it was last matched to
 
   for (std::size_t fi = 0; fi < seq.frames.size(); ++fi) {
     const Frame& f = seq.frames[fi];
@@ -56,6 +57,21 @@ ClearMotResult computeClearMot(const Sequence& seq, const MatchOptions& options)
       const bool sw = last_track[p] >= 0 && last_track[p] != f.trk[j];
       gt_used[i] = trk_used[j] = 1;
       matches.push_back({i, j, d.at(i, j), sw});
+      if (sw) {
+        IdSwitch s;
+        s.frame = fi;
+        s.person = p;
+        s.from_track = last_track[p];
+        s.to_track = f.trk[j];
+        const auto it = track_last_person.find(f.trk[j]);
+        s.to_was_person = it == track_last_person.end() ? -1 : it->second;
+        for (int k = 0; k < nt; ++k)
+          if (f.trk[k] == s.from_track) {
+            s.from_present = true;
+            s.from_distance_m = distanceM(f.gt_pos[i], f.trk_pos[k]);
+          }
+        r.switches.push_back(s);
+      }
       last_track[p] = f.trk[j];
     }
     // Tallies.
@@ -64,6 +80,7 @@ ClearMotResult computeClearMot(const Sequence& seq, const MatchOptions& options)
       PersonTrackStats& ps = r.persons[p];
       ++ps.frames_matched;
       ++per_track[p][f.trk[m.trk_slot]];
+      track_last_person[f.trk[m.trk_slot]] = p;
       r.sum_distance_m += m.distance_m;
       if (m.id_switch) {
         ++r.id_switches;

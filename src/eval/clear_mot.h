@@ -35,6 +35,19 @@ struct PersonTrackStats {
   int64_t distinct_tracks = 0; ///< tracks this person was matched to
 };
 
+/// One identity switch, for diagnosis: what the person's new track was doing
+/// before (another person's track, or never matched) and whether the old one
+/// is still there.
+struct IdSwitch {
+  std::size_t frame = 0;
+  int person = 0;             ///< dense person index
+  int from_track = -1;        ///< the person's previous track (dense)
+  int to_track = -1;          ///< the track it is matched to now
+  int to_was_person = -1;     ///< person to_track was last matched to (-1: never matched before)
+  bool from_present = false;  ///< from_track has a row in this frame
+  double from_distance_m = -1.0;  ///< distance of from_track to the person then (-1: absent)
+};
+
 struct ClearMotResult {
   int64_t num_gt_samples = 0;
   int64_t matches = 0;          ///< matched (person, frame) samples, switches included
@@ -49,6 +62,7 @@ struct ClearMotResult {
   int partially_tracked = 0;
   int mostly_lost = 0;          ///< persons matched in < 20% of their frames
   std::vector<PersonTrackStats> persons;            ///< by dense person index
+  std::vector<IdSwitch> switches;                   ///< every ID switch, in time order
   std::vector<std::vector<FrameMatch>> frame_matches;  ///< by frame
 };
 

@@ -50,7 +50,7 @@ void addEvalFlags(CLI::App& app, EvalAppArgs& a) {
   app.add_option("--track-channel", a.track_channel, "tracks channel in an LCM log")->capture_default_str();
   app.add_option("--gt-channel", a.gt_channel, "ground truth channel in an LCM log")->capture_default_str();
   app.add_option("--track-states", a.track_states,
-                 "track_t states scored from an LCM log (tentative,confirmed,coasting,deleted,all)")
+                 "track_t states scored from an LCM log (tentative,confirmed,coasting,deleted,occluded,all)")
       ->capture_default_str();
   app.add_option("--sensor", a.detection.sensor, "detection mode: only detections of this sensor");
   app.add_option("--label-tag", a.detection.label_tag, "detection mode: only labels with this frame id / tag");

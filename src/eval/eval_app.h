@@ -22,7 +22,7 @@ struct EvalAppArgs {
   std::string labels;        ///< labels CSV (detection mode)
   std::string track_channel = "TRACKS";
   std::string gt_channel = "GROUND_TRUTH";
-  std::string track_states = "confirmed";
+  std::string track_states = "confirmed,occluded";  ///< the people laflector-tracker publishes
   bool quiet = false;        ///< no table on stdout
   EvalOptions options;             ///< threshold and time tolerance also serve detection mode
   DetectionEvalOptions detection;  ///< sensor, label tag, per-leg, merging, min score, region

@@ -28,7 +28,9 @@ EvalReport evaluate(const std::vector<GtSample>& gt, const std::vector<TrackSamp
                     const EvalOptions& options) {
   EvalReport r;
   r.options = options;
-  r.seq = buildSequence(gt, tracks, options.time_tolerance_s, options.gt_filter);
+  GtFilter filter = options.gt_filter;
+  filter.excluded_radius_m = options.match.threshold_m;
+  r.seq = buildSequence(gt, tracks, options.time_tolerance_s, filter);
   r.mot = computeClearMot(r.seq, options.match);
   r.identity = computeIdentity(r.seq, options.match);
   r.hota = computeHota(r.seq, options.hota);
@@ -78,6 +80,7 @@ std::string reportJson(const EvalReport& r) {
   j["duplicate_track_rows"] = r.seq.duplicate_track_rows;
   j["duplicate_gt_rows"] = r.seq.duplicate_gt_rows;
   j["excluded_gt_rows"] = r.seq.excluded_gt_rows;
+  j["track_rows_on_excluded"] = r.seq.track_rows_on_excluded;
   j["filled_empty_frames"] = r.seq.filled_frames;
   j["skipped_gt_rows"] = r.skipped_gt_rows;
   j["skipped_track_rows"] = r.skipped_track_rows;
@@ -114,6 +117,21 @@ std::string reportJson(const EvalReport& r) {
                        {"identification_pass", pc.identification_pass}});
   }
   j["persons"] = persons;
+  // Every ID switch: "swap" when the new track was another person's, "new"
+  // when it had never been matched (a track reborn or a duplicate); whether
+  // the old track was still there, and how far from the person.
+  Json switches = Json::array();
+  for (const IdSwitch& s : m.switches) {
+    switches.push_back({{"t", r.seq.frames[s.frame].t_s},
+                        {"person_id", idJson(r.seq.person_ids[s.person])},
+                        {"from_track", idJson(r.seq.track_ids[s.from_track])},
+                        {"to_track", idJson(r.seq.track_ids[s.to_track])},
+                        {"kind", s.to_was_person >= 0 ? "swap" : "new"},
+                        {"to_was_person", s.to_was_person >= 0 ? idJson(r.seq.person_ids[s.to_was_person]) : Json(nullptr)},
+                        {"from_present", s.from_present},
+                        {"from_distance_m", s.from_present ? Json(s.from_distance_m) : Json(nullptr)}});
+  }
+  j["switches"] = switches;
   Json per_alpha;
   per_alpha["alpha"] = r.hota.alphas;
   per_alpha["hota"] = r.hota.hota;

@@ -28,10 +28,11 @@ std::set<int> parseTrackStates(const std::string& list) {
     else if (item == "confirmed" || item == "1") out.insert(1);
     else if (item == "coasting" || item == "2") out.insert(2);
     else if (item == "deleted" || item == "3") out.insert(3);
-    else if (item == "all") out.insert({0, 1, 2, 3});
+    else if (item == "occluded" || item == "4") out.insert(4);
+    else if (item == "all") out.insert({0, 1, 2, 3, 4});
     else
       throw ConfigError("track states: unknown state '" + item +
-                        "' (expected tentative, confirmed, coasting, deleted, all)");
+                        "' (expected tentative, confirmed, coasting, deleted, occluded, all)");
   }
   if (out.empty()) throw ConfigError("track states: empty list");
   return out;

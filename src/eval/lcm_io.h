@@ -12,9 +12,10 @@ namespace laflector::eval {
 
 struct LcmTracksOptions {
   std::string channel = "TRACKS";
-  /// track_t states scored; by default confirmed tracks only
-  /// (0 tentative, 1 confirmed, 2 coasting, 3 deleted).
-  std::set<int> states = {1};
+  /// track_t states scored; by default the people laflector-tracker publishes:
+  /// confirmed and occluded tracks
+  /// (0 tentative, 1 confirmed, 2 coasting, 3 deleted, 4 occluded).
+  std::set<int> states = {1, 4};
 };
 
 /// laflector_lcm::tracks_t messages of `channel`; t = utime * 1e-6.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -57,6 +58,7 @@ Sequence buildSequence(const std::vector<GtSample>& gt, const std::vector<TrackS
     }
     if ((filter.exclude_sitting && !s.in_scan_plane) || (filter.exclude_unseen && !s.seen)) {
       ++seq.excluded_gt_rows;
+      seq.frames.back().excluded_pos.push_back(s.p);
       continue;
     }
     auto it = person_index.find(s.person_id);
@@ -136,7 +138,21 @@ Sequence buildSequence(const std::vector<GtSample>& gt, const std::vector<TrackS
   }
   // Dense track ids in order of first scored frame (then id), for stable output.
   std::map<std::string, int> track_index;
+  auto nearest = [](const std::vector<Point>& pts, const Point& p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const Point& q : pts) d = std::min(d, std::hypot(q.x_m - p.x_m, q.y_m - p.y_m));
+    return d;
+  };
   for (const auto& [key, b] : best) {
+    const Frame& fr0 = seq.frames[key.first];
+    if (!fr0.excluded_pos.empty()) {
+      const Point& p = tracks[b.row].p;
+      const double d_ex = nearest(fr0.excluded_pos, p);
+      if (d_ex <= filter.excluded_radius_m && d_ex < nearest(fr0.gt_pos, p)) {
+        ++seq.track_rows_on_excluded;
+        continue;
+      }
+    }
     auto it = track_index.find(key.second);
     if (it == track_index.end()) {
       it = track_index.emplace(key.second, static_cast<int>(seq.track_ids.size())).first;

@@ -21,6 +21,7 @@ struct Frame {
   std::vector<Point> gt_pos;
   std::vector<int> trk;         ///< dense track index (Sequence::track_ids)
   std::vector<Point> trk_pos;
+  std::vector<Point> excluded_pos;  ///< people of this frame the GtFilter left out
 };
 
 struct Sequence {
@@ -33,11 +34,16 @@ struct Sequence {
   int64_t duplicate_track_rows = 0;       ///< same track, same frame, farther in time
   int64_t duplicate_gt_rows = 0;          ///< same person twice at one t (first kept)
   int64_t excluded_gt_rows = 0;           ///< rows dropped by the GtFilter
+  int64_t track_rows_on_excluded = 0;     ///< track rows on an excluded person (not scored)
   int64_t filled_frames = 0;              ///< empty frames added by fill_empty_frames
 };
 
 /// Which ground-truth rows are scored. An excluded row still makes its `t`
-/// a frame (tracks there still count as false positives).
+/// a frame. An excluded person is not scored either way: missing them is no
+/// miss, and a track row on them (within excluded_radius_m, nearer to them
+/// than to any scored person of the frame: a tracker that follows a hidden
+/// person at its predicted position) is no false positive; it is left out
+/// and counted. Other tracks in the frame still count as false positives.
 struct GtFilter {
   bool exclude_sitting = false;  ///< drop people out of the scan plane
   bool exclude_unseen = false;   ///< drop people no beam hit (occluded or out of range)
@@ -45,6 +51,7 @@ struct GtFilter {
   /// the site is empty): at the median GT frame interval inside every gap
   /// longer than 1.5 intervals, so tracks there count as false positives.
   bool fill_empty_frames = false;
+  double excluded_radius_m = 0.5;  ///< evaluate() sets it to the match threshold [m]
 };
 
 Sequence buildSequence(const std::vector<GtSample>& gt, const std::vector<TrackSample>& tracks,

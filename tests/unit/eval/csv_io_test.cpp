@@ -1,4 +1,5 @@
 #include "eval/csv_io.h"
+#include "eval/evaluate.h"
 
 #include <gtest/gtest.h>
 
@@ -100,6 +101,35 @@ TEST(CsvIoTest, ReadsTheSimulatorsSittingAndVisibleFlags) {
   EXPECT_EQ(s2.num_gt_samples, 1);
   EXPECT_EQ(s2.person_ids, std::vector<std::string>{"1"});
   ASSERT_EQ(s2.frames.size(), 1u);
+}
+
+// A track that follows a hidden person (laflector-tracker's occluded rows) is
+// neither a hit nor a false positive when that person is not scored; one far
+// from every person still is a false positive. Old and new tracks CSVs read alike.
+TEST(CsvIoTest, TrackRowsOnAnExcludedPersonAreNotScored) {
+  const auto gt = readGroundTruthCsv(writeTemp("gt2.csv",
+                                               "t,person_id,x,y,sitting,visible\n"
+                                               "10.0,1,0,0,0,1\n"
+                                               "10.0,2,3,0,0,0\n"));
+  const auto old_csv = readTracksCsv(writeTemp("tr_old.csv", "t,track_id,x,y,vx,vy\n10.0,5,0.1,0,0,0\n10.0,6,3.2,0,0,0\n"
+                                                             "10.0,7,8,8,0,0\n"));
+  const auto new_csv = readTracksCsv(writeTemp("tr_new.csv", "t,track_id,x,y,vx,vy,state\n10.0,5,0.1,0,0,0,confirmed\n"
+                                                             "10.0,6,3.2,0,0,0,occluded\n10.0,7,8,8,0,0,confirmed\n"));
+  ASSERT_EQ(old_csv.samples.size(), 3u);
+  ASSERT_EQ(new_csv.samples.size(), 3u);
+  for (const auto* tr : {&old_csv, &new_csv}) {
+    EvalOptions o;
+    o.gt_filter.exclude_unseen = true;
+    const EvalReport r = evaluate(gt.samples, tr->samples, o);
+    EXPECT_EQ(r.seq.track_rows_on_excluded, 1);
+    EXPECT_EQ(r.mot.matches, 1);
+    EXPECT_EQ(r.mot.misses, 0);
+    EXPECT_EQ(r.mot.false_positives, 1);  // track 7, on nobody
+    // Scoring everyone: track 6 is on person 2.
+    const EvalReport all = evaluate(gt.samples, tr->samples, {});
+    EXPECT_EQ(all.mot.matches, 2);
+    EXPECT_EQ(all.seq.track_rows_on_excluded, 0);
+  }
 }
 
 TEST(CsvIoTest, ReadsLabelAndDetectionFiles) {

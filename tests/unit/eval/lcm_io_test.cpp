@@ -110,6 +110,8 @@ TEST(LcmIoTest, ErrorsNameTheFileAndChannel) {
   EXPECT_FALSE(isLcmLog(testing::sourceDir() + "/tests/data/eval/perfect_gt.csv"));
   EXPECT_THROW(parseTrackStates("confirmed,bogus"), ConfigError);
   EXPECT_EQ(parseTrackStates("confirmed,coasting"), (std::set<int>{1, 2}));
+  EXPECT_EQ(parseTrackStates("confirmed,occluded"), (std::set<int>{1, 4}));
+  EXPECT_EQ(LcmTracksOptions{}.states, (std::set<int>{1, 4}));  // the people laflector-tracker publishes
 }
 
 }  // namespace
