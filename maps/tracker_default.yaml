@@ -16,6 +16,8 @@ association:
   gate_max_distance_m: 1.2
   gate_growth_mps: 1.0
   min_likelihood: 0.0
+  pass_distance_m: 0.6            # two tracks this close, moving apart: a detection near both fuses into neither (0 = off)
+  pass_min_relative_speed_mps: 0.5
 lifecycle:
   confirm_hits: 4
   confirm_min_age_s: 0.25
@@ -25,6 +27,7 @@ lifecycle:
   coast_after_s: 0.3
   max_unseen_visible_s: 0.8
   max_unseen_occluded_s: 4.0
+  max_shown_occluded_s: 3.0       # hidden tracks are published (state occluded) this long
   max_hold_stationary_s: 120.0
   hold_min_travel_m: 0.3
   stationary_speed_mps: 0.25
@@ -38,3 +41,6 @@ lifecycle:
   beside_confirm_likelihood: 0.65 # weak: below this (a lone leg scores <= 0.6)
   static_support_hits: 6          # detections in a row on static structure (evidence grid): deleted (0 = off)
   unseen_free_needs_motion: true  # born where space was never seen free: must move to be confirmed
+smoothing:
+  lag_s: 3.0                      # offline output: fixed-lag smoother (laflector-tracker --no-smooth: online)
+  drop_unresolved_hidden: true    # offline: no occluded rows for a track that ended before it was seen again

@@ -89,7 +89,7 @@ TrackSet parseTracksCsv(std::istream& in, const std::string& where, SkipCounter*
   SkipCounter local(where);
   SkipCounter& sk = skips ? *skips : local;
   std::string line;
-  int col_t = 0, col_id = 1, col_x = 2, col_y = 3, col_vx = 4, col_vy = 5;
+  int col_t = 0, col_id = 1, col_x = 2, col_y = 3, col_vx = 4, col_vy = 5, col_state = -1;
   std::string id_name = "track_id";
   bool have_v = true;
   bool header_checked = false;
@@ -113,6 +113,7 @@ TrackSet parseTracksCsv(std::istream& in, const std::string& where, SkipCounter*
           else if (n == "y" || n == "y_m") col_y = i;
           else if (n == "vx") col_vx = i;
           else if (n == "vy") col_vy = i;
+          else if (n == "state") col_state = i;
         }
         std::string missing;
         if (col_t < 0) missing += " t";
@@ -139,6 +140,11 @@ TrackSet parseTracksCsv(std::istream& in, const std::string& where, SkipCounter*
         s.vy_mps = vy;
         any_v = true;
       }
+    }
+    if (ok && col_state >= 0 && col_state < static_cast<int>(f.size())) {
+      const std::string st = lower(f[static_cast<std::size_t>(col_state)]);
+      if (st == "coasting" || st == "tentative" || st == "deleted") continue;  // not shown as a person
+      s.occluded = st == "occluded";
     }
     if (!ok) {
       sk.skip("bad row", where + ":" + std::to_string(line_no) + ": '" + line.substr(0, 80) + "'");

@@ -20,6 +20,8 @@ struct TrackSample {
   double y_m = 0.0;     ///< site frame [m]
   double vx_mps = 0.0;  ///< velocity, site frame [m/s] (0 when the input has none)
   double vy_mps = 0.0;  ///< [m/s]
+  /// Hidden from the sensors (tracker state `occluded`): a predicted position.
+  bool occluded = false;
 };
 
 struct Track {
@@ -59,7 +61,9 @@ class TrackSetBuilder {
 
 /// Reads a trajectory CSV. The header row names the columns: `t`, `x`, `y`,
 /// an identity column (`track_id`, `person_id` or `id`) and optionally `vx`,
-/// `vy`; any other column is ignored, in any order. A file without a header
+/// `vy`, and `state` (laflector-tracker's: rows `occluded` are samples with
+/// TrackSample::occluded; rows `coasting`, `tentative`, `deleted` are not
+/// people and are left out); any other column is ignored, in any order. A file without a header
 /// row is read as `t,track_id,x,y[,vx,vy]`. Rows that do not parse (or hold a
 /// non-finite number) are skipped and counted in `skips` (reason "bad row").
 /// Throws InputError naming the file when it cannot be opened or lacks a

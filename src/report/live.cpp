@@ -14,13 +14,14 @@ bool trackedPeople(const laflector_lcm::tracks_t& msg, std::vector<TrackedPerson
   people.clear();
   if (msg.ntracks != static_cast<int32_t>(msg.tracks.size()) || msg.ntracks < 0) return false;
   for (const auto& tr : msg.tracks) {
-    if (tr.state != laflector_lcm::track_t::STATE_CONFIRMED && tr.state != laflector_lcm::track_t::STATE_COASTING)
-      continue;
+    const bool occluded = tr.state == laflector_lcm::track_t::STATE_OCCLUDED;
+    if (tr.state != laflector_lcm::track_t::STATE_CONFIRMED && !occluded) continue;
     if (!std::isfinite(tr.x) || !std::isfinite(tr.y)) {
       if (non_finite) non_finite->push_back(tr.id);
       continue;
     }
-    people.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0, tr.state});
+    people.push_back({tr.id, tr.x, tr.y, std::isfinite(tr.vx) ? tr.vx : 0.0, std::isfinite(tr.vy) ? tr.vy : 0.0,
+                      tr.state, occluded});
   }
   return true;
 }

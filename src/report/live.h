@@ -1,7 +1,7 @@
 #pragma once
 /// @file Live analytics over LCM: TRACKS (laflector_lcm.tracks_t) in,
 /// ZONE_COUNTS (laflector_lcm.zone_counts_t) out after every TRACKS message.
-/// Confirmed and coasting tracks count as people; tentative and deleted do not.
+/// Confirmed and occluded tracks count as people; tentative, coasting and deleted do not.
 
 #include <cstdint>
 #include <functional>
@@ -26,13 +26,15 @@ namespace laflector::report {
 struct TrackedPerson {
   int64_t id = 0;
   double x_m = 0, y_m = 0, vx_mps = 0, vy_mps = 0;
-  int8_t state = 0;  ///< track_t::STATE_* (confirmed or coasting)
+  int8_t state = 0;  ///< track_t::STATE_* (confirmed or occluded)
+  bool occluded = false;  ///< STATE_OCCLUDED: hidden, at its predicted position
 };
 
-/// The people of a TRACKS message: its confirmed and coasting tracks with a
-/// finite position, in message order (a non-finite velocity reads 0). False,
+/// The people of a TRACKS message: its confirmed and occluded tracks with a
+/// finite position, in message order (a non-finite velocity reads 0); a
+/// coasting track (unseen in clear view, or hidden too long) is nobody. False,
 /// and no people, when ntracks does not match the array. The ids of
-/// confirmed/coasting tracks left out for a non-finite position go to
+/// confirmed/occluded tracks left out for a non-finite position go to
 /// `non_finite` when given.
 bool trackedPeople(const laflector_lcm::tracks_t& msg, std::vector<TrackedPerson>& people,
                    std::vector<int64_t>* non_finite = nullptr);

@@ -2,7 +2,7 @@
 /// @file laflector-report --mqtt: the live analytics as JSON on MQTT
 /// (mqtt::MqttSink, QoS 1, bounded queue). Topics under <prefix>/<site>/:
 ///   tracks  every TRACKS update:  {"seq","run","site","utime","people",
-///           "tracks":[{"id","x","y","vx","vy"}]}  (confirmed and coasting, site frame [m], [m/s])
+///           "tracks":[{"id","x","y","vx","vy"}]}  (confirmed and occluded, site frame [m], [m/s])
 ///   zones   every TRACKS update:  {"seq","run","site","utime","people",
 ///           "zones":{name: people now}, "lines":{name: {"entries","exits"}}}
 ///   status  once a second, retained: {"seq","run","site","utime","online":true,

@@ -16,6 +16,7 @@
 #include "tracker_app/bump_guard.h"
 #include "tracker_app/recalibrated_site.h"
 #include "tracker_app/track_output.h"
+#include "tracking/fixed_lag_smoother.h"
 
 namespace laflector::tracker_app {
 
@@ -144,17 +145,28 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   std::unique_ptr<TracksLogWriter> lcmlog;
   if (!o.tracks_lcmlog.empty()) lcmlog = std::make_unique<TracksLogWriter>(o.tracks_lcmlog);
   std::vector<ConfirmedRow> confirmed_rows;
-  pipe.on_update = [&](const UpdateEvent& ev) {
-    if (csv) csv->write(ev.stamp_ns, *ev.tracks, site);
-    if (lcmlog) lcmlog->write(ev.stamp_ns, ev.update_seq, *ev.tracks, site);
+  // What the outputs get: every update, smoothed (default) or as tracked.
+  auto emit = [&](int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
+    if (csv) csv->write(stamp_ns, tracks, site);
+    if (lcmlog) lcmlog->write(stamp_ns, update_seq, tracks, site);
     int64_t confirmed = 0;
-    for (const auto& t : *ev.tracks) {
-      if (t.state != tracking::TrackState::kConfirmed) continue;
+    for (const auto& t : tracks) {
+      if (!tracking::isPublished(t.state)) continue;
+      r.track_rows.push_back({nsToSeconds(stamp_ns), t.id, t.x(0), t.x(1), t.x(2), t.x(3)});
+      if (t.state == tracking::TrackState::kOccluded) {
+        ++r.occluded_rows;
+        continue;  // a prediction: neither counted as seen nor checked against static structure
+      }
       ++confirmed;
-      r.track_rows.push_back({nsToSeconds(ev.stamp_ns), t.id, t.x(0), t.x(1), t.x(2), t.x(3)});
-      confirmed_rows.push_back({ev.stamp_ns, t.id, t.x.head<2>()});
+      confirmed_rows.push_back({stamp_ns, t.id, t.x.head<2>()});
     }
     r.max_concurrent = std::max(r.max_concurrent, confirmed);
+  };
+  std::unique_ptr<tracking::FixedLagSmoother> smoother;
+  if (o.smooth) smoother = std::make_unique<tracking::FixedLagSmoother>(popt.tracker.smoothing, popt.tracker.motion, emit);
+  pipe.on_update = [&](const UpdateEvent& ev) {
+    if (smoother) smoother->push(ev.stamp_ns, ev.update_seq, *ev.tracks);
+    else emit(ev.stamp_ns, ev.update_seq, *ev.tracks);
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
     onBumpEvent(pipe, e, o.recalibrated_out, o.quiet);
@@ -219,6 +231,11 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
   }
   pipe.flush();
+  if (smoother) {
+    smoother->flush();
+    r.smoother_max_held = static_cast<int64_t>(smoother->maxHeld());
+    r.smoother_dropped_hidden = smoother->droppedHidden();
+  }
   progress.finish();
   if (csv) csv->close();
 
@@ -286,6 +303,11 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"wall_s\": " << r.wall_s << ",\n"
     << "  \"updates\": " << r.updates << ",\n"
     << "  \"rows\": " << r.rows << ",\n"
+    << "  \"occluded_rows\": " << r.occluded_rows << ",\n"
+    << "  \"smoothed\": " << (o.smooth ? "true" : "false") << ",\n"
+    << "  \"smoothing_lag_s\": " << p.tracker.smoothing.lag_s << ",\n"
+    << "  \"smoother_max_held\": " << r.smoother_max_held << ",\n"
+    << "  \"smoother_dropped_hidden\": " << r.smoother_dropped_hidden << ",\n"
     << "  \"duration_s\": " << r.duration_s << ",\n"
     << "  \"scans_per_s\": " << (r.wall_s > 0 ? r.scans / r.wall_s : 0.0) << ",\n"
     << "  \"max_on_static_s\": " << r.max_on_static_s << ",\n"

@@ -45,6 +45,10 @@ struct OfflineOptions {
   /// background the tracking pass starts from (0 = off) [s].
   double warmup_s = std::numeric_limits<double>::infinity();
   bool include_coasting = false;  ///< --csv-coasting: coasting tracks in the CSV too
+  /// false: --no-smooth. The outputs hold the fixed-lag smoothed tracks
+  /// (tracking/fixed_lag_smoother.h, lag: the options' smoothing.lag_s);
+  /// --no-smooth writes the online estimate, as live publishes it.
+  bool smooth = true;
   bool header_clock = true;       ///< false: --record-clock (bag record time)
   bool progress = true;
   bool quiet = false;
@@ -70,6 +74,9 @@ struct OfflineResult {
   int64_t scans = 0;           ///< scans tracked (all sensors)
   int64_t updates = 0;
   int64_t rows = 0;
+  int64_t occluded_rows = 0;   ///< of them, rows of occluded tracks (hidden, predicted position)
+  int64_t smoother_max_held = 0;  ///< most updates the smoother held at once (0: --no-smooth)
+  int64_t smoother_dropped_hidden = 0;  ///< occluded rows of tracks that ended unseen, left out
   double wall_s = 0;
   double duration_s = 0;       ///< first to last scan stamp
   double first_stamp_s = 0;
@@ -90,7 +97,7 @@ struct OfflineResult {
   std::string reference = "none";
   std::vector<calibration::BumpEvent> bump_events;
   std::string skips;           ///< skip summary
-  std::vector<TrackRow> track_rows;  ///< confirmed tracks per update (what the CSV holds by default)
+  std::vector<TrackRow> track_rows;  ///< confirmed and occluded tracks per update (what the CSV holds by default)
   std::vector<Eigen::Vector2d> background_points;  ///< learnt static points, site frame (for pictures)
 };
 

@@ -35,7 +35,7 @@ TracksCsvWriter::TracksCsvWriter(const std::string& path, bool include_coasting)
 void TracksCsvWriter::write(int64_t stamp_ns, const std::vector<tracking::TrackView>& tracks, const site::Site& site) {
   char buf[256];
   for (const auto& t : tracks) {
-    if (t.state != tracking::TrackState::kConfirmed && !include_coasting_) continue;
+    if (!tracking::isPublished(t.state) && !(include_coasting_ && t.state == tracking::TrackState::kCoasting)) continue;
     std::snprintf(buf, sizeof buf, "%.6f,%lld,%.4f,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.3f,%.3f,", nsToSeconds(stamp_ns),
                   static_cast<long long>(t.id), t.x(0), t.x(1), t.x(2), t.x(3), tracking::trackStateName(t.state),
                   std::sqrt(std::max(0.0, t.P(0, 0))), std::sqrt(std::max(0.0, t.P(1, 1))),

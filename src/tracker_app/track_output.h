@@ -16,7 +16,8 @@ namespace laflector::tracker_app {
 /// Columns: t,track_id,x,y,vx,vy,state,sigma_x_m,sigma_y_m,age_s,since_seen_s,sensors
 /// (t in seconds on the scans' stamp clock, site frame [m, m/s]; sensors that
 /// saw the track in the last second, '|'-separated). One row per confirmed
-/// track per update (coasting tracks too when include_coasting), the same
+/// and per occluded track (state `occluded`: hidden, at its predicted
+/// position) per update, coasting tracks too when include_coasting; the same
 /// tracks laflector-eval scores by default.
 class TracksCsvWriter {
  public:

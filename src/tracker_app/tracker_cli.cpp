@@ -37,6 +37,8 @@ void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
       ->each([&a](const std::string&) { a.reorder_window_given = true; });
   app.add_option("--warmup", o.warmup_s, "offline: learn backgrounds from this much of the start first [s] (default: all; 0 = off)");
   app.add_flag("--csv-coasting", o.include_coasting, "CSV: coasting tracks too");
+  app.add_flag("--no-smooth", [&o](int64_t) { o.smooth = false; },
+               "offline: write the online estimate, not the fixed-lag smoothed tracks");
   app.add_flag("--live", a.run_live, "live: subscribe SCAN_/DETECTIONS_ of the site's sensors, publish TRACKS");
   app.add_option("--lcm-url", a.live.lcm_url, "live: LCM URL");
   app.add_option("--duration", a.live.duration_s, "live: stop after S seconds (0 = until killed)");

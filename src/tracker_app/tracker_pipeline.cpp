@@ -1,7 +1,10 @@
 #include "tracker_app/tracker_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+
+#include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/time.h"
@@ -39,7 +42,50 @@ class EvidenceView : public tracking::StaticEvidence {
 struct TrackerPipeline::Impl {
   explicit Impl(int64_t window_ns, SkipCounter* skips) : buffer(window_ns, skips) {}
   fusion::ReorderBuffer<Item> buffer;
+  /// The site's extent as the sensors see it: convex hull of the sensors and
+  /// of every learnt background surface (site frame), refreshed every
+  /// kHullPeriodNs of stamps. Hidden people are looked for inside it only.
+  std::vector<cv::Point2f> hull;
+  int64_t hull_ns = -1;
 };
+
+namespace {
+constexpr int64_t kHullPeriodNs = 2000000000;
+constexpr double kHullMedianRad = 15.0 * 3.14159265358979 / 180.0;
+}  // namespace
+
+void TrackerPipeline::refreshSiteHull(int64_t now_ns) {
+  if (impl_->hull_ns >= 0 && now_ns - impl_->hull_ns < kHullPeriodNs && now_ns >= impl_->hull_ns) return;
+  impl_->hull_ns = now_ns;
+  std::vector<cv::Point2f> pts;
+  const auto poses = site::sensorPoses(site_);
+  for (std::size_t s = 0; s < site_.sensors.size(); ++s) {
+    pts.emplace_back(static_cast<float>(poses[s].x), static_cast<float>(poses[s].y));
+    const auto* det = detector(static_cast<int>(s));
+    const auto* bg = det ? det->background() : nullptr;
+    if (!bg || bg->beams() == 0) continue;
+    // Median over +-kHullMedianRad of beams: a door or a gap between shelves
+    // (a narrow run of far beams) does not widen the site to the outside.
+    std::vector<float> ranges(bg->beams());
+    for (std::size_t k = 0; k < ranges.size(); ++k) ranges[k] = bg->nearestBackground(k);
+    const double inc = std::abs(static_cast<double>(bg->angleIncrementRad()));
+    const int w = inc > 0 ? std::max(2, static_cast<int>(kHullMedianRad / inc)) : 2;
+    std::vector<float> win;
+    for (std::size_t b = 0; b < bg->beams(); ++b) {
+      win.clear();
+      for (int k = static_cast<int>(b) - w; k <= static_cast<int>(b) + w; ++k)
+        if (k >= 0 && k < static_cast<int>(ranges.size()) && std::isfinite(ranges[k])) win.push_back(ranges[k]);
+      if (win.size() <= static_cast<std::size_t>(w)) continue;  // mostly no return around: no surface
+      std::nth_element(win.begin(), win.begin() + static_cast<std::ptrdiff_t>(win.size() / 2), win.end());
+      const float range = win[win.size() / 2];
+      const double a = bg->angleMinRad() + static_cast<double>(b) * bg->angleIncrementRad();
+      const Eigen::Vector2d p = poses[s] * Eigen::Vector2d(range * std::cos(a), range * std::sin(a));
+      pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    }
+  }
+  impl_->hull.clear();
+  if (pts.size() >= 3) cv::convexHull(pts, impl_->hull);
+}
 
 TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
     : site_(std::move(site)),
@@ -55,6 +101,10 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   tracker_.setOracle(visibility_.get());
   tracker_.setClutterMap(&clutter_);
   impl_ = std::make_unique<Impl>(secondsToNs(options_.reorder_window_s), &skips_);
+  tracker_.setInsideSite([impl = impl_.get()](const Eigen::Vector2d& p) {
+    return impl->hull.size() < 3 ||
+           cv::pointPolygonTest(impl->hull, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), false) >= 0;
+  });
   options_.detector.validate("detector options");
   references_.resize(site_.sensors.size());
   reference_paths_.resize(site_.sensors.size());
@@ -338,6 +388,7 @@ void TrackerPipeline::flush() { runReleased(impl_->buffer.flush()); }
 void TrackerPipeline::runReleased(std::vector<Item>&& items) {
   for (Item& item : items) {
     if (item.scan) visibility_->setScan(item.sensor, item.scan, item.person_beams);
+    refreshSiteHull(item.stamp_ns);
     tracker_.update(item.batch);
     ++updates_;
     if (on_update) {

@@ -137,6 +137,7 @@ class TrackerPipeline {
   void runReleased(std::vector<Item>&& items);
   /// Adds a scan of `sensor` (already processed by its detector) to the evidence grid.
   void addEvidence(int sensor, const sensors::Scan& scan);
+  void refreshSiteHull(int64_t now_ns);
   site::Site site_;
   PipelineOptions options_;
   SkipCounter skips_;

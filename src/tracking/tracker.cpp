@@ -17,6 +17,7 @@ const char* trackStateName(TrackState s) {
     case TrackState::kConfirmed: return "confirmed";
     case TrackState::kCoasting: return "coasting";
     case TrackState::kDeleted: return "deleted";
+    case TrackState::kOccluded: return "occluded";
   }
   return "?";
 }
@@ -39,6 +40,7 @@ struct Track {
   int64_t last_occupied_ns = -1;    // last time a beam ended on it while it stood
   int64_t dup_since_ns = -1;        // start of the current near-duplicate episode
   bool held = false;
+  bool hidden = false;              // the last sensor that could tell said it is occluded
   double seen_speed_mps = 0.0;      // speed after the last hit
   Eigen::Vector2d birth_m{0, 0};    // where it was born
   double travel_m = 0.0;            // farthest it has been from there
@@ -47,7 +49,9 @@ struct Track {
   int static_hits = 0;              // consecutive hits on static structure (evidence grid)
   std::vector<int64_t> seen_by_ns;  // per sensor, last time it saw this track
 
-  bool established() const { return state == TrackState::kConfirmed || state == TrackState::kCoasting; }
+  bool established() const {
+    return state == TrackState::kConfirmed || state == TrackState::kCoasting || state == TrackState::kOccluded;
+  }
 };
 
 }  // namespace
@@ -57,6 +61,7 @@ struct Tracker::Impl {
   const VisibilityOracle* oracle = nullptr;
   const ClutterMap* clutter = nullptr;
   const StaticEvidence* evidence = nullptr;
+  std::function<bool(const Eigen::Vector2d&)> inside_site;
   std::vector<Track> tracks;
   std::vector<TrackView> last_deleted;
   TrackerStats stats;
@@ -151,6 +156,35 @@ struct Tracker::Impl {
     return nearestFreshEstablished(m.z_m, t_ns) < L.beside_distance_m;
   }
 
+  /// Track `i` is in a close pass with another established track and
+  /// detection z lies within pass_distance_m of that other track: z could be
+  /// either person or both merged (AssociationOptions::pass_distance_m).
+  bool ambiguousInPass(int i, const Eigen::Vector2d& z, const std::vector<Vector4d>& predicted) const {
+    const auto& A = opt.association;
+    if (A.pass_distance_m <= 0.0 || !tracks[i].established()) return false;
+    const Vector4d& xi = predicted[i];
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+      if (static_cast<int>(k) == i || !tracks[k].established()) continue;
+      const Vector4d& xk = predicted[k];
+      if ((xi.head<2>() - xk.head<2>()).norm() >= A.pass_distance_m) continue;
+      if ((xi.tail<2>() - xk.tail<2>()).norm() < A.pass_min_relative_speed_mps) continue;
+      if ((z - xk.head<2>()).norm() < A.pass_distance_m) return true;
+    }
+    return false;
+  }
+
+  /// A detection covered the track but could be someone else's: seen, not fused.
+  void applyCovered(Track& t, int sensor, int64_t stamp) {
+    t.last_seen_ns = stamp;
+    t.first_free_miss_ns = -1;
+    t.hidden = false;
+    if (sensor >= 0 && sensor < kMaxSensors) {
+      if (static_cast<int>(t.seen_by_ns.size()) <= sensor) t.seen_by_ns.resize(sensor + 1, -1);
+      t.seen_by_ns[sensor] = stamp;
+    }
+    if (t.state == TrackState::kCoasting || t.state == TrackState::kOccluded) t.state = TrackState::kConfirmed;
+  }
+
   void applyHit(Track& t, const Measurement& m, const Eigen::Matrix2d& R, int64_t stamp) {
     t.filter->update(m.z_m, R);
     t.filter->clampSpeed(opt.motion.max_speed_mps);
@@ -158,6 +192,7 @@ struct Tracker::Impl {
     t.last_seen_ns = stamp;
     t.first_free_miss_ns = -1;
     t.held = false;
+    t.hidden = false;
     t.seen_speed_mps = t.filter->mean().tail<2>().norm();
     t.travel_m = std::max(t.travel_m, (t.filter->mean().head<2>() - t.birth_m).norm());
     t.by_shape = t.by_shape || m.by_shape;
@@ -169,7 +204,7 @@ struct Tracker::Impl {
       if (static_cast<int>(t.seen_by_ns.size()) <= m.sensor) t.seen_by_ns.resize(m.sensor + 1, -1);
       t.seen_by_ns[m.sensor] = stamp;
     }
-    if (t.state == TrackState::kCoasting) t.state = TrackState::kConfirmed;
+    if (t.state == TrackState::kCoasting || t.state == TrackState::kOccluded) t.state = TrackState::kConfirmed;
   }
 
   /// Births from unassigned detections, never on top of a live track nor
@@ -278,9 +313,17 @@ struct Tracker::Impl {
           meas_used[cols[a[i]]] = 1;
         }
       }
+      std::vector<Vector4d> predicted(tracks.size());
+      for (std::size_t i = 0; i < tracks.size(); ++i) predicted[i] = tracks[i].filter->mean();
       for (std::size_t i = 0; i < tracks.size(); ++i)
         if (track_to_meas[i] >= 0) {
-          applyHit(tracks[i], ms[track_to_meas[i]], Rs[track_to_meas[i]], t_ns);
+          const Measurement& m = ms[track_to_meas[i]];
+          if (ambiguousInPass(static_cast<int>(i), m.z_m, predicted)) {
+            applyCovered(tracks[i], m.sensor, t_ns);
+            ++stats.pass_holds;
+          } else {
+            applyHit(tracks[i], m, Rs[track_to_meas[i]], t_ns);
+          }
           hit[i] = 1;
         }
       births(ms, Rs, meas_used, t_ns);
@@ -295,12 +338,16 @@ struct Tracker::Impl {
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       if (hit[i]) continue;
       Track& t = tracks[i];
-      bool free = false, occupied = false;
+      bool free = false, occupied = false, occluded = false;
       for (int s : batch.sensors) {
         const Visibility v = oracle ? oracle->query(s, positions[i], positions, static_cast<int>(i)) : Visibility::kFree;
         if (v == Visibility::kFree) free = true;
         if (v == Visibility::kOccupied) occupied = true;
+        if (v == Visibility::kOccluded) occluded = true;
       }
+      // Out of view or unknown tells nothing: the last verdict stands.
+      if (free) t.hidden = false;
+      else if (occluded) t.hidden = !inside_site || inside_site(positions[i]);
       const double speed = t.filter->mean().tail<2>().norm();
       if (occupied && !free && t.established() && speed < L.stationary_speed_mps &&
           t.seen_speed_mps < L.stationary_speed_mps && (t.travel_m >= L.hold_min_travel_m || t.by_shape)) {
@@ -338,7 +385,10 @@ struct Tracker::Impl {
                              unseen < L.max_hold_stationary_s;
         if (!hold_ok) t.held = false;
         // A held track is a person standing in view: confirmed, not coasting.
-        t.state = (unseen > L.coast_after_s && !hold_ok) ? TrackState::kCoasting : TrackState::kConfirmed;
+        // Unseen and hidden: occluded (published) for max_shown_occluded_s.
+        if (unseen <= L.coast_after_s || hold_ok) t.state = TrackState::kConfirmed;
+        else if (t.hidden && unseen <= L.max_shown_occluded_s) t.state = TrackState::kOccluded;
+        else t.state = TrackState::kCoasting;
         if (hold_ok) {
           remove = false;
         } else if (t.first_free_miss_ns >= 0 && seconds(t_ns - t.first_free_miss_ns) > L.max_unseen_visible_s) {
@@ -434,5 +484,8 @@ const TrackerOptions& Tracker::options() const { return impl_->opt; }
 void Tracker::setOracle(const VisibilityOracle* oracle) { impl_->oracle = oracle; }
 void Tracker::setClutterMap(const ClutterMap* clutter) { impl_->clutter = clutter; }
 void Tracker::setStaticEvidence(const StaticEvidence* evidence) { impl_->evidence = evidence; }
+void Tracker::setInsideSite(std::function<bool(const Eigen::Vector2d&)> inside) {
+  impl_->inside_site = std::move(inside);
+}
 
 }  // namespace laflector::tracking

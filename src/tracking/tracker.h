@@ -9,6 +9,7 @@
 /// scans already merged. Deterministic: same input, same output.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -49,7 +50,12 @@ struct MeasurementBatch {
   std::vector<Measurement> measurements;
 };
 
-enum class TrackState : int8_t { kTentative = 0, kConfirmed = 1, kCoasting = 2, kDeleted = 3 };
+/// Life-cycle states (the values of laflector_lcm::track_t's STATE_*).
+/// kCoasting: confirmed, unseen for a while and not known to be hidden (not
+/// published as a person). kOccluded: confirmed, unseen, and the last sensor
+/// that could tell said something stands between it and the person
+/// (furniture or another person): published at its predicted position.
+enum class TrackState : int8_t { kTentative = 0, kConfirmed = 1, kCoasting = 2, kDeleted = 3, kOccluded = 4 };
 const char* trackStateName(TrackState s);
 
 /// A snapshot of one track.
@@ -75,10 +81,14 @@ struct TrackerStats {
   int64_t confirmed_ever = 0;      ///< ids that ever reached kConfirmed
   int64_t deleted = 0;
   int64_t duplicates_removed = 0;
+  int64_t pass_holds = 0;          ///< detections not fused into a track in a close pass (AssociationOptions::pass_distance_m)
   int64_t stale_batches = 0;       ///< batches older than the tracker's clock (applied at dt = 0)
   int64_t max_concurrent_confirmed = 0;
   int64_t static_support_lost = 0; ///< tracks deleted: their detections sat on static structure
 };
+
+/// A person the outputs show: seen (confirmed) or hidden (occluded).
+inline bool isPublished(TrackState s) { return s == TrackState::kConfirmed || s == TrackState::kOccluded; }
 
 class Tracker {
  public:
@@ -94,7 +104,8 @@ class Tracker {
   void update(const MeasurementBatch& batch);
   /// Every live track (tentative, confirmed, coasting), by id.
   std::vector<TrackView> tracks() const;
-  /// Confirmed and coasting tracks only (what outputs publish), by id.
+  /// Confirmed, occluded and coasting tracks (established), by id; outputs
+  /// publish confirmed and occluded ones (isPublished()).
   std::vector<TrackView> confirmedTracks() const;
   /// Tracks deleted by the last update().
   const std::vector<TrackView>& lastDeleted() const;
@@ -110,6 +121,10 @@ class Tracker {
   /// (lifecycle.static_support_hits), tracks born in space never seen free
   /// must move before they are confirmed (lifecycle.unseen_free_needs_motion).
   void setStaticEvidence(const StaticEvidence* evidence);
+  /// Where people can be hidden (site frame): a track whose predicted
+  /// position fails this test is never kOccluded (a person who walked out
+  /// through a door is behind the walls, not hidden in the site). Empty: everywhere.
+  void setInsideSite(std::function<bool(const Eigen::Vector2d&)> inside);
 
  private:
   struct Impl;

@@ -57,7 +57,12 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     o.association.gate_max_distance_m = m->get("gate_max_distance_m", o.association.gate_max_distance_m);
     o.association.gate_growth_mps = m->get("gate_growth_mps", o.association.gate_growth_mps);
     o.association.min_likelihood = m->get("min_likelihood", o.association.min_likelihood);
+    o.association.pass_distance_m = m->get("pass_distance_m", o.association.pass_distance_m);
+    o.association.pass_min_relative_speed_mps =
+        m->get("pass_min_relative_speed_mps", o.association.pass_min_relative_speed_mps);
     m->finish();
+    nonNegative(o.association.pass_distance_m, "pass_distance_m", m->where());
+    nonNegative(o.association.pass_min_relative_speed_mps, "pass_min_relative_speed_mps", m->where());
     positive(o.association.gate_chi2, "gate_chi2", m->where());
     positive(o.association.gate_max_distance_m, "gate_max_distance_m", m->where());
     nonNegative(o.association.gate_growth_mps, "gate_growth_mps", m->where());
@@ -72,6 +77,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.coast_after_s = m->get("coast_after_s", l.coast_after_s);
     l.max_unseen_visible_s = m->get("max_unseen_visible_s", l.max_unseen_visible_s);
     l.max_unseen_occluded_s = m->get("max_unseen_occluded_s", l.max_unseen_occluded_s);
+    l.max_shown_occluded_s = m->get("max_shown_occluded_s", l.max_shown_occluded_s);
     l.max_hold_stationary_s = m->get("max_hold_stationary_s", l.max_hold_stationary_s);
     l.hold_min_travel_m = m->get("hold_min_travel_m", l.hold_min_travel_m);
     l.stationary_speed_mps = m->get("stationary_speed_mps", l.stationary_speed_mps);
@@ -96,6 +102,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     positive(l.hold_sigma_m, "hold_sigma_m", m->where());
     positive(l.max_unseen_visible_s, "max_unseen_visible_s", m->where());
     positive(l.max_unseen_occluded_s, "max_unseen_occluded_s", m->where());
+    nonNegative(l.max_shown_occluded_s, "max_shown_occluded_s", m->where());
     nonNegative(l.max_hold_stationary_s, "max_hold_stationary_s", m->where());
     nonNegative(l.hold_min_travel_m, "hold_min_travel_m", m->where());
     positive(l.max_position_sigma_m, "max_position_sigma_m", m->where());
@@ -103,6 +110,12 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     nonNegative(l.birth_exclusion_m, "birth_exclusion_m", m->where());
     nonNegative(l.beside_distance_m, "beside_distance_m", m->where());
     nonNegative(l.beside_confirm_likelihood, "beside_confirm_likelihood", m->where());
+  }
+  if (auto m = root.map("smoothing")) {
+    o.smoothing.lag_s = m->get("lag_s", o.smoothing.lag_s);
+    o.smoothing.drop_unresolved_hidden = m->get("drop_unresolved_hidden", o.smoothing.drop_unresolved_hidden);
+    m->finish();
+    positive(o.smoothing.lag_s, "lag_s", m->where());
   }
   root.finish();
   return o;
@@ -130,6 +143,8 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  gate_max_distance_m: " << o.association.gate_max_distance_m << "\n"
     << "  gate_growth_mps: " << o.association.gate_growth_mps << "\n"
     << "  min_likelihood: " << o.association.min_likelihood << "\n"
+    << "  pass_distance_m: " << o.association.pass_distance_m << "\n"
+    << "  pass_min_relative_speed_mps: " << o.association.pass_min_relative_speed_mps << "\n"
     << "lifecycle:\n"
     << "  confirm_hits: " << l.confirm_hits << "\n"
     << "  confirm_min_age_s: " << l.confirm_min_age_s << "\n"
@@ -139,6 +154,7 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  coast_after_s: " << l.coast_after_s << "\n"
     << "  max_unseen_visible_s: " << l.max_unseen_visible_s << "\n"
     << "  max_unseen_occluded_s: " << l.max_unseen_occluded_s << "\n"
+    << "  max_shown_occluded_s: " << l.max_shown_occluded_s << "\n"
     << "  max_hold_stationary_s: " << l.max_hold_stationary_s << "\n"
     << "  hold_min_travel_m: " << l.hold_min_travel_m << "\n"
     << "  stationary_speed_mps: " << l.stationary_speed_mps << "\n"
@@ -151,7 +167,10 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  beside_distance_m: " << l.beside_distance_m << "\n"
     << "  beside_confirm_likelihood: " << l.beside_confirm_likelihood << "\n"
     << "  static_support_hits: " << l.static_support_hits << "\n"
-    << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n";
+    << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n"
+    << "smoothing:\n"
+    << "  lag_s: " << o.smoothing.lag_s << "\n"
+    << "  drop_unresolved_hidden: " << (o.smoothing.drop_unresolved_hidden ? "true" : "false") << "\n";
   return s.str();
 }
 

@@ -45,6 +45,15 @@ struct AssociationOptions {
   // Leaving a pair unassigned costs gate_chi2, so every in-gate pair is
   // preferred to a birth and the optimum maximises in-gate matches.
   double min_likelihood = 0.0;       ///< detections below this person likelihood are ignored
+  /// Close pass: two established tracks whose predicted positions are closer
+  /// than this, moving apart in velocity by at least pass_min_relative_speed_mps,
+  /// are two people passing (not walking together). A detection within this
+  /// distance of the other one could be either person or both merged into one
+  /// blob: it does not update the track (which keeps its own prediction and
+  /// counts as seen), so neither identity takes the other's velocity and both
+  /// come out of the pass on their own courses (0 = off) [m].
+  double pass_distance_m = 0.6;
+  double pass_min_relative_speed_mps = 0.5;  ///< [m/s]
 };
 
 /// tentative -> confirmed -> coasting -> deleted.
@@ -64,6 +73,11 @@ struct LifecycleOptions {
   /// Not seen, hidden from every sensor (out of view, behind furniture or
   /// another person): deleted after this [s].
   double max_unseen_occluded_s = 4.0;
+  /// A confirmed track unseen because something stands between every sensor
+  /// that could see it and the person (the VisibilityOracle says kOccluded,
+  /// none says kFree) is published as TrackState::kOccluded at its predicted
+  /// position for up to this long unseen, then kept as coasting [s].
+  double max_shown_occluded_s = 3.0;
   /// A stationary track whose position still returns a beam (the person
   /// stands but the detector no longer reports them, e.g. absorbed by the
   /// background) is held this long without detections [s].
@@ -108,11 +122,24 @@ struct LifecycleOptions {
   bool unseen_free_needs_motion = true;
 };
 
+/// Offline output (tracking/fixed_lag_smoother.h): what a recording's
+/// tracks CSV holds by default (laflector-tracker --no-smooth: the online
+/// estimate, what live publishes).
+struct SmoothingOptions {
+  /// Each released update has seen this much of what came after it [s]; the
+  /// smoother holds at most twice this, whatever the recording's length.
+  double lag_s = 3.0;
+  /// Leave out the occluded rows of a track that ended before it was seen
+  /// again (live cannot know; a recording can).
+  bool drop_unresolved_hidden = true;
+};
+
 struct TrackerOptions {
   MotionOptions motion;
   ParticleOptions particle;
   AssociationOptions association;
   LifecycleOptions lifecycle;
+  SmoothingOptions smoothing;
 };
 
 /// Loads options from a YAML file; every key optional, unknown keys are errors.

@@ -44,6 +44,7 @@ volatile std::sig_atomic_t g_interrupted = 0;
 struct LiveTrack {
   int64_t id = 0;
   double x = 0, y = 0, vx = 0, vy = 0;
+  bool occluded = false;
 };
 
 struct TracksMsg {
@@ -72,7 +73,7 @@ class Handler {
     const bool ok = report::trackedPeople(*msg, people);
     TracksMsg m;
     m.t_s = static_cast<double>(msg->utime) * 1e-6;
-    for (const auto& p : people) m.tracks.push_back({p.id, p.x_m, p.y_m, p.vx_mps, p.vy_mps});
+    for (const auto& p : people) m.tracks.push_back({p.id, p.x_m, p.y_m, p.vx_mps, p.vy_mps, p.occluded});
     std::lock_guard<std::mutex> lock(inbox_.mutex);
     if (!ok) {
       inbox_.skips.emplace_back("bad tracks_t", channel + ": ntracks does not match the array");
@@ -290,6 +291,7 @@ class LiveState {
         a.id = tr.id;
         a.p = {tr.x, tr.y};
         a.v = {tr.vx, tr.vy};
+        a.occluded = tr.occluded;
         if (job_.view.trails) {
           const auto it = history_.find(tr.id);
           if (it != history_.end())
@@ -395,7 +397,9 @@ RenderResult runLiveView(const RenderJob& job) {
       ++res.local_updates;
       if (remote) return;
       std::vector<LiveTrack> tracks;
-      for (const auto& t : *ev.tracks) tracks.push_back({t.id, t.x(0), t.x(1), t.x(2), t.x(3)});
+      for (const auto& t : *ev.tracks)
+        if (tracking::isPublished(t.state))
+          tracks.push_back({t.id, t.x(0), t.x(1), t.x(2), t.x(3), t.state == tracking::TrackState::kOccluded});
       state.applyTracks(nsToSeconds(ev.stamp_ns), tracks, wallUtime());
     };
   }

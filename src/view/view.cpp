@@ -67,7 +67,9 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   analytics::TrackSetBuilder builder;
   pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {
     for (const auto& t : *ev.tracks) {
+      if (!tracking::isPublished(t.state)) continue;  // coasting: no return, not hidden: nobody
       analytics::TrackSample s;
+      s.occluded = t.state == tracking::TrackState::kOccluded;
       s.t_s = nsToSeconds(ev.stamp_ns);
       s.x_m = t.x(0);
       s.y_m = t.x(1);
@@ -139,6 +141,7 @@ std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t, const
       continue;
     }
     a.v = Eigen::Vector2d(s[i].vx_mps, s[i].vy_mps);
+    a.occluded = s[i].occluded;
     if (!tracks.has_velocity && i > 0) {
       const double dt = s[i].t_s - s[i - 1].t_s;
       if (dt > 0 && dt <= o.max_gap_s)
@@ -296,8 +299,14 @@ struct Renderer::Impl {
       }
       const cv::Point p = view->toPxi(a.p);
       const int r = std::max(6, static_cast<int>(std::lround(0.22 * ppm)));
-      cv::circle(img, p, r, c, cv::FILLED, cv::LINE_AA);
-      cv::circle(img, p, r, c * 0.6, 2, cv::LINE_AA);
+      if (a.occluded) {
+        // Hidden behind furniture or someone: a ring where the tracker predicts them.
+        cv::circle(img, p, r, c, 2, cv::LINE_AA);
+        cv::circle(img, p, std::max(2, r / 3), c, cv::FILLED, cv::LINE_AA);
+      } else {
+        cv::circle(img, p, r, c, cv::FILLED, cv::LINE_AA);
+        cv::circle(img, p, r, c * 0.6, 2, cv::LINE_AA);
+      }
       if (a.v.norm() > 0.05) {
         // Where the person will be in one second.
         const cv::Point q = view->toPxi(a.p + a.v);

@@ -63,6 +63,7 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
 struct TrackAt {
   int64_t id = 0;
   Eigen::Vector2d p{0, 0}, v{0, 0};
+  bool occluded = false;               ///< hidden (tracker state occluded): drawn as a ring
   std::vector<Eigen::Vector2d> trail;  ///< oldest first, ends at p
 };
 /// Bounds a view of these scans needs: the site (zones, lines, sensors) and

@@ -21,6 +21,7 @@ std::string trackStateName(int8_t s) {
     case laflector_lcm::track_t::STATE_CONFIRMED: return "confirmed";
     case laflector_lcm::track_t::STATE_COASTING: return "coasting";
     case laflector_lcm::track_t::STATE_DELETED: return "deleted";
+    case laflector_lcm::track_t::STATE_OCCLUDED: return "occluded";
     default: return "state " + std::to_string(s);
   }
 }

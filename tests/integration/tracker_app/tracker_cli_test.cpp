@@ -126,6 +126,43 @@ TEST(TrackerCliTest, SimulatedLcmLogTrackedAndScoredByEval) {
   EXPECT_EQ(jsonNumber(js, "id_switches"), 0);
 }
 
+// A person walks behind a shelf, hidden from both sensors for 1.2-1.5 s. The
+// default CSV (smoothed) has rows all along, the hidden ones in state
+// occluded on the path between going out of sight and coming back; the
+// paper criteria pass scoring every ground-truth row. --no-smooth writes the
+// online estimate: occluded rows at the (lagging) prediction.
+TEST(TrackerCliTest, HiddenPersonHasOccludedRowsSmoothedByDefault) {
+  const std::string dir = makeTempDir("trk_behind");
+  auto sim = runCommand(binDir() + "/laflector-sim --scenario behind --run 1 --out " + dir + "/sim", 300);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  auto run = [&](const std::string& extra, const std::string& stem) {
+    auto r = runCommand(binDir() + "/laflector-tracker --site " + dir + "/sim/site.yaml --input " + dir +
+                            "/sim/scans.lcmlog --options " + laflector::testing::sourceDir() +
+                            "/maps/tracker_sim.yaml --tracks-csv " + dir + "/" + stem + ".csv --summary-json " + dir +
+                            "/" + stem + ".json --quiet " + extra,
+                        300);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    auto ev = runCommand(binDir() + "/laflector-eval --gt " + dir + "/sim/gt_tracks.csv --tracks " + dir + "/" + stem +
+                             ".csv --exclude-sitting --json " + dir + "/" + stem + "_eval.json --quiet",
+                         120);
+    EXPECT_EQ(ev.exit_code, 0) << ev.output;
+    return readFile(dir + "/" + stem + "_eval.json");
+  };
+  const std::string smoothed = run("", "smoothed"), online = run("--no-smooth", "online");
+  const std::string summary = readFile(dir + "/smoothed.json");
+  EXPECT_NE(summary.find("\"smoothed\": true"), std::string::npos);
+  EXPECT_GT(jsonNumber(summary, "occluded_rows"), 5);
+  EXPECT_GT(jsonNumber(summary, "smoother_max_held"), 0);
+  EXPECT_NE(readFile(dir + "/online.json").find("\"smoothed\": false"), std::string::npos);
+  EXPECT_GT(jsonNumber(readFile(dir + "/online.json"), "occluded_rows"), 5);
+  EXPECT_NE(readFile(dir + "/smoothed.csv").find(",occluded,"), std::string::npos);
+  // Smoothed: MOTA 0.987, the paper criteria pass (before: no rows while
+  // hidden, MOTA 0.850, positioning failed); online: MOTA 0.793.
+  EXPECT_GE(jsonNumber(smoothed, "mota"), 0.98) << smoothed;
+  EXPECT_NE(smoothed.find("\"positioning_pass\": true"), std::string::npos);
+  EXPECT_LT(jsonNumber(online, "mota"), jsonNumber(smoothed, "mota"));
+}
+
 TEST(TrackerCliTest, BadInputsFailWithOneLine) {
   const std::string dir = makeTempDir("trk_bad");
   const std::string site = oneSensorSite(dir);

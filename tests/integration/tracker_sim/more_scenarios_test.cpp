@@ -6,6 +6,7 @@
 
 #include "scenario_score.h"
 
+
 namespace laflector::tracker_app {
 namespace {
 
@@ -27,6 +28,25 @@ TEST(MoreScenarios, CrowdMotaAtLeast90) {
   const ScenarioScore s = scoreScenario("crowd", 1, 30.0);
   print("crowd", s);
   EXPECT_GE(s.report.mot.mota, 0.90);
+}
+
+// Issue 13: crowd, 5 runs. Before the close-pass rule, the occluded rows and
+// the smoother: MOTA 0.969-0.982, IDF1 0.651-0.772 (22-52 switches, nearly
+// all two tracks swapping where the simulated people pass through each
+// other's outline); now MOTA 0.972-0.987, IDF1 0.780-0.863. Asserted at what
+// is reached; the issue's target (IDF1 >= 0.90, any seed) is not yet.
+TEST(MoreScenarios, CrowdFiveRuns) {
+  for (int run = 1; run <= 5; ++run) {
+    const ScenarioScore s = scoreScenario("crowd", run);
+    print("crowd run " + std::to_string(run), s);
+    EXPECT_GE(s.report.mot.mota, 0.97) << "run " << run;
+    EXPECT_GE(s.report.identity.idf1, 0.77) << "run " << run;
+  }
+  // A seed no other test uses: MOTA 0.969, IDF1 0.706.
+  const ScenarioScore s = scoreScenario("crowd", 1, 0.0, "", false, true, 77);
+  print("crowd run 1 seed 77", s);
+  EXPECT_GE(s.report.mot.mota, 0.96);
+  EXPECT_GE(s.report.identity.idf1, 0.70);
 }
 
 TEST(MoreScenarios, FaultsTracksContinueOnTheRemainingSensor) {

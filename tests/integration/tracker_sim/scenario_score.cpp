@@ -27,11 +27,11 @@ class VectorSource : public sensors::ScanSource {
 }  // namespace
 
 ScenarioScore scoreScenario(const std::string& name, int run, double duration_s, const std::string& model,
-                            bool keep_sim) {
+                            bool keep_sim, bool exclude_unseen, uint64_t seed) {
   ScenarioScore s;
   sim::SimOptions so;
   so.duration_s = duration_s;
-  sim::SimOutput out = sim::simulate(sim::makeScenario(name, run), so);
+  sim::SimOutput out = sim::simulate(sim::makeScenario(name, run, seed), so);
   OfflineOptions o;
   o.quiet = true;
   o.progress = false;
@@ -56,13 +56,18 @@ ScenarioScore scoreScenario(const std::string& name, int run, double duration_s,
   s.result = runOffline(out.site, [&] { return std::make_unique<VectorSource>(out.scans); }, o);
   std::vector<eval::GtSample> gt;
   for (const auto& g : out.ground_truth) {
-    if (!g.visible() || g.sitting) continue;  // laflector-eval --exclude-unseen --exclude-sitting
-    gt.push_back({g.t(), std::to_string(g.person_id), {g.x, g.y}});
+    eval::GtSample x{g.t(), std::to_string(g.person_id), {g.x, g.y}};
+    x.in_scan_plane = !g.sitting;
+    x.seen = g.visible();
+    gt.push_back(x);
   }
+  eval::EvalOptions eo;
+  eo.gt_filter.exclude_sitting = true;          // laflector-eval --exclude-sitting
+  eo.gt_filter.exclude_unseen = exclude_unseen;  // [--exclude-unseen]
   std::vector<eval::TrackSample> tracks;
   for (const auto& r : s.result.track_rows)
     tracks.push_back({r.t, std::to_string(r.id), {r.x, r.y}, r.vx, r.vy});
-  s.report = eval::evaluate(gt, tracks, eval::EvalOptions{});
+  s.report = eval::evaluate(gt, tracks, eo);
   if (keep_sim) s.sim = std::move(out);
   return s;
 }

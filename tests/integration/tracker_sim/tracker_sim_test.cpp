@@ -20,14 +20,24 @@ void print(const std::string& name, int run, const ScenarioScore& s) {
 
 class PaperScenario : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
+// The default tracks CSV (smoothed, occluded rows included) scored on every
+// person, hidden or not, as laflector-eval does by default.
 TEST_P(PaperScenario, NoPositioningClassificationOrIdentificationFailure) {
   const auto [name, run] = GetParam();
-  const ScenarioScore s = scoreScenario(name, run);
+  const ScenarioScore s = scoreScenario(name, run, 0.0, "", false, /*exclude_unseen=*/false);
   print(name, run, s);
   EXPECT_TRUE(s.report.criteria.positioning_pass);
   EXPECT_TRUE(s.report.criteria.classification_pass);
   EXPECT_TRUE(s.report.criteria.identification_pass);
   EXPECT_EQ(s.report.mot.id_switches, 0);
+  if (name == "behind") {
+    // Hidden 1.2-1.5 s behind the shelf: rows all along (occluded, the
+    // smoothed path), no gap beyond the first confirmation (0.27-0.33 s).
+    EXPECT_GT(s.result.occluded_rows, 5);
+    ASSERT_EQ(s.report.criteria.persons.size(), 1u);
+    EXPECT_LE(s.report.criteria.persons[0].longest_gap_s, 0.4);  // 1.0-1.6 s before
+    EXPECT_GE(s.report.mot.mota, 0.98);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Runs, PaperScenario,

@@ -188,7 +188,7 @@ Scene makeScene(const std::string& name, const SceneOptions& so = {}) {
       EXPECT_GE(m.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
       auto& v = s.tracks[m.utime];
       for (const auto& t : m.tracks)
-        if (t.state == laflector_lcm::track_t::STATE_CONFIRMED || t.state == laflector_lcm::track_t::STATE_COASTING)
+        if (t.state == laflector_lcm::track_t::STATE_CONFIRMED || t.state == laflector_lcm::track_t::STATE_OCCLUDED)
           v.push_back({t.id, t.x, t.y});
     } else if (const auto* cfg = s.site.findByChannel(e.channel)) {
       laflector_lcm::scan_t m;

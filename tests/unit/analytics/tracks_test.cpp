@@ -32,6 +32,24 @@ TEST(TracksCsvTest, ReadsColumnsByNameInAnyOrderWithExtraColumns) {
   EXPECT_DOUBLE_EQ(s.lastTime(), 0.2);
 }
 
+// laflector-tracker's state column: occluded rows are people (hidden, at the
+// predicted position), coasting rows (--csv-coasting: unseen in clear view) are nobody.
+TEST(TracksCsvTest, OccludedRowsArePeopleCoastingRowsAreNot) {
+  std::istringstream in(
+      "t,track_id,x,y,vx,vy,state,sigma_x_m\n"
+      "0.1,4,1,1,0,0,confirmed,0.05\n"
+      "0.2,4,1.1,1,0,0,occluded,0.07\n"
+      "0.3,4,1.2,1,0,0,coasting,0.09\n"
+      "0.1,5,3,3,0,0,tentative,0.2\n");
+  SkipCounter skips;
+  const TrackSet s = parseTracksCsv(in, "states.csv", &skips);
+  ASSERT_EQ(s.tracks.size(), 1u);
+  ASSERT_EQ(s.tracks[0].samples.size(), 2u);
+  EXPECT_FALSE(s.tracks[0].samples[0].occluded);
+  EXPECT_TRUE(s.tracks[0].samples[1].occluded);
+  EXPECT_EQ(skips.total(), 0);
+}
+
 TEST(TracksCsvTest, GroundTruthAndHeaderlessFiles) {
   std::istringstream gt("t,person_id,x,y\n0,1,0,0\n1,1,1,0\n");
   const TrackSet g = parseTracksCsv(gt, "gt.csv");

@@ -55,14 +55,17 @@ struct CountsSink {
 };
 
 /// Person 1 walks from x = 6 through the door to the desk; person 2 is
-/// tentative in the desk (not counted); person 3 stands in the desk.
+/// tentative in the desk (not counted); person 3 stands in the desk, hidden
+/// (occluded: counted at its predicted position); track 4 in the desk is
+/// coasting (unseen in clear view: nobody, not counted).
 std::vector<laflector_lcm::tracks_t> scenario() {
   std::vector<laflector_lcm::tracks_t> frames;
   for (int k = 0; k <= 50; ++k) {
     const double a = k / 50.0;
     frames.push_back(frame(1000000 + k * 100000,
                            {track(1, 6.0 - 5.0 * a, 0.5 * a), track(2, 1, 1, laflector_lcm::track_t::STATE_TENTATIVE),
-                            track(3, 0.5, 0.5, laflector_lcm::track_t::STATE_COASTING)}));
+                            track(3, 0.5, 0.5, laflector_lcm::track_t::STATE_OCCLUDED),
+                            track(4, 0.7, 0.7, laflector_lcm::track_t::STATE_COASTING)}));
   }
   return frames;
 }
@@ -84,7 +87,7 @@ TEST(LiveZoneCountsTest, PublishesCountsPerTracksMessageOverMemq) {
   EXPECT_EQ(live.messages(), static_cast<int64_t>(frames.size()));
   const auto& first = sink.got.front();
   EXPECT_EQ(first.utime, 1000000);
-  EXPECT_EQ(first.people_total, 2);  // 1 and 3 (2 is tentative)
+  EXPECT_EQ(first.people_total, 2);  // 1 and 3 (2 is tentative, 4 coasting)
   ASSERT_EQ(first.nzones, 1);
   EXPECT_EQ(first.zone[0], "desk");
   EXPECT_EQ(first.count[0], 1);

@@ -18,6 +18,10 @@ TEST(TrackerOptionsTest, YamlRoundTrip) {
   o.lifecycle.max_unseen_occluded_s = 5.5;
   o.lifecycle.beside_distance_m = 0.45;
   o.lifecycle.beside_confirm_likelihood = 0.7;
+  o.lifecycle.max_shown_occluded_s = 2.5;
+  o.association.pass_distance_m = 0.55;
+  o.association.pass_min_relative_speed_mps = 0.4;
+  o.smoothing.lag_s = 4.5;
   const TrackerOptions back = parseTrackerOptions(YAML::Load(trackerOptionsToYaml(o)), "t.yaml");
   EXPECT_EQ(back.motion.model, MotionModel::kParticle);
   EXPECT_DOUBLE_EQ(back.motion.accel_psd_m2ps3, 0.7);
@@ -25,6 +29,10 @@ TEST(TrackerOptionsTest, YamlRoundTrip) {
   EXPECT_DOUBLE_EQ(back.lifecycle.max_unseen_occluded_s, 5.5);
   EXPECT_DOUBLE_EQ(back.lifecycle.beside_distance_m, 0.45);
   EXPECT_DOUBLE_EQ(back.lifecycle.beside_confirm_likelihood, 0.7);
+  EXPECT_DOUBLE_EQ(back.lifecycle.max_shown_occluded_s, 2.5);
+  EXPECT_DOUBLE_EQ(back.association.pass_distance_m, 0.55);
+  EXPECT_DOUBLE_EQ(back.association.pass_min_relative_speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(back.smoothing.lag_s, 4.5);
   EXPECT_EQ(trackerOptionsToYaml(back), trackerOptionsToYaml(o));
 }
 
@@ -47,6 +55,9 @@ TEST(TrackerOptionsTest, ShippedOptionsLoad) {
   const TrackerOptions o = loadTrackerOptions(path);
   EXPECT_EQ(o.motion.model, MotionModel::kKalman);
   EXPECT_GE(o.lifecycle.confirm_hits, 1);
+  // The shipped file spells out the built-in defaults.
+  EXPECT_EQ(trackerOptionsToYaml(o), trackerOptionsToYaml(TrackerOptions{}));
+  EXPECT_THROW(parseTrackerOptions(YAML::Load("smoothing:\n  lag_s: 0\n"), "o.yaml"), ConfigError);
 }
 
 }  // namespace

@@ -140,7 +140,7 @@ TEST(TrackerTest, StandingPersonIsHeldWhileTheBeamStillHitsThem) {
   EXPECT_LE(deletionDelay(Visibility::kOccupied, &states, 1.2), 4.2);
 }
 
-TEST(TrackerTest, CoastingTrackResumesWithItsIdentity) {
+TEST(TrackerTest, OccludedTrackResumesWithItsIdentity) {
   TrackerOptions opt;
   FixedOracle occluded(Visibility::kOccluded);
   Tracker tr(opt, &occluded);
@@ -148,11 +148,86 @@ TEST(TrackerTest, CoastingTrackResumesWithItsIdentity) {
   for (; k < 20; ++k) tr.update(batch(k * 100 * kMs, {{0.1 * k, 0.0}}));
   for (; k < 35; ++k) tr.update(batch(k * 100 * kMs, {}));  // 1.5 s behind an obstacle
   ASSERT_EQ(tr.confirmedTracks().size(), 1u);
-  EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kCoasting);
+  EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kOccluded);
+  EXPECT_TRUE(isPublished(tr.confirmedTracks()[0].state));
   tr.update(batch(k * 100 * kMs, {{0.1 * k, 0.0}}));
   ASSERT_EQ(tr.confirmedTracks().size(), 1u);
   EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kConfirmed);
   EXPECT_EQ(tr.confirmedTracks()[0].id, 1);
+}
+
+// Unseen and hidden: published as occluded (at the prediction) for
+// max_shown_occluded_s, then coasting (kept, not published) until deleted.
+// Unseen in clear view: coasting, never occluded. Hidden outside the site
+// (setInsideSite: behind the walls, out through a door): coasting.
+TEST(TrackerTest, HiddenTrackIsOccludedForMaxShownThenCoasting) {
+  auto run = [](Visibility v, bool inside, double* first_coasting_s, double* last_occluded_s) {
+    TrackerOptions opt;
+    FixedOracle oracle(v);
+    Tracker tr(opt, &oracle);
+    if (!inside) tr.setInsideSite([](const Eigen::Vector2d& p) { return p.x() < 1.5; });
+    int k = 0;
+    for (; k < 20; ++k) tr.update(batch(k * 100 * kMs, {{0.1 * k, 0.0}}));
+    *first_coasting_s = *last_occluded_s = -1;
+    for (; k < 70 && !tr.tracks().empty(); ++k) {
+      tr.update(batch(k * 100 * kMs, {}));
+      if (tr.tracks().empty()) break;
+      const double unseen = 0.1 * (k - 19);
+      const TrackView t = tr.tracks()[0];
+      if (t.state == TrackState::kOccluded) {
+        *last_occluded_s = unseen;
+        EXPECT_GT(t.x(0), 1.9) << "the prediction walks on";
+      }
+      if (t.state == TrackState::kCoasting && *first_coasting_s < 0) *first_coasting_s = unseen;
+    }
+  };
+  double coast = 0, occ = 0;
+  run(Visibility::kOccluded, true, &coast, &occ);
+  EXPECT_NEAR(occ, 3.0, 0.05);    // occluded from coast_after_s (0.3 s) to max_shown_occluded_s
+  EXPECT_NEAR(coast, 3.1, 0.05);  // then coasting until max_unseen_occluded_s (4 s)
+  run(Visibility::kFree, true, &coast, &occ);
+  EXPECT_LT(occ, 0);               // in clear view and absent: never shown hidden
+  EXPECT_NEAR(coast, 0.35, 0.06);  // coast_after_s
+  run(Visibility::kOutOfView, true, &coast, &occ);
+  EXPECT_LT(occ, 0);               // out of every field of view: not hidden
+  run(Visibility::kOccluded, false, &coast, &occ);
+  EXPECT_LT(occ, 0);               // hidden, but outside the site
+  EXPECT_NEAR(coast, 0.35, 0.06);  // coast_after_s
+}
+
+// Two people pass through each other's outline at 90 degrees: while the
+// detector sees one merged blob between them, neither track fuses it (both
+// keep their own velocity) and each leaves the pass on its own course.
+TEST(TrackerTest, MergedBlobInACloseDiagonalPassUpdatesNeitherTrack) {
+  auto run = [](double pass_distance_m, int64_t* pass_holds) {
+    TrackerOptions opt;
+    opt.association.pass_distance_m = pass_distance_m;
+    FixedOracle occluded(Visibility::kOccluded);  // the one not detected is behind the other
+    Tracker tr(opt, &occluded);
+    std::map<int64_t, Eigen::Vector2d> start;
+    for (int k = 0; k <= 50; ++k) {
+      const double t = 0.1 * k;
+      const Eigen::Vector2d a(t, 2.5), b(2.5, t);  // cross at (2.5, 2.5) at t = 2.5 s
+      if ((a - b).norm() < 0.5) tr.update(batch(k * 100 * kMs, {0.5 * (a + b)}));
+      else tr.update(batch(k * 100 * kMs, {a, b}));
+      if (k == 10)
+        for (const auto& v : tr.confirmedTracks()) start[v.id] = v.x.head<2>();
+    }
+    *pass_holds = tr.stats().pass_holds;
+    int kept = 0;
+    for (const auto& v : tr.confirmedTracks()) {
+      if (!start.count(v.id)) continue;
+      const bool was_a = std::abs(start[v.id].y() - 2.5) < 0.1;
+      const Eigen::Vector2d expect = was_a ? Eigen::Vector2d(5.0, 2.5) : Eigen::Vector2d(2.5, 5.0);
+      kept += (v.x.head<2>() - expect).norm() < 0.3;
+    }
+    return kept;
+  };
+  int64_t holds = 0;
+  EXPECT_EQ(run(0.6, &holds), 2);
+  EXPECT_GT(holds, 0);
+  run(0.0, &holds);
+  EXPECT_EQ(holds, 0);  // off: the merged blob is fused as before
 }
 
 TEST(TrackerTest, CrossingWalkersKeepTheirIdentities) {

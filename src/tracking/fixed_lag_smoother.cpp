@@ -1,0 +1,85 @@
+#include "tracking/fixed_lag_smoother.h"
+
+#include <algorithm>
+#include <map>
+
+#include <Eigen/Cholesky>
+
+#include "tracking/track_filter.h"
+
+namespace laflector::tracking {
+
+FixedLagSmoother::FixedLagSmoother(const SmoothingOptions& options, const MotionOptions& motion, Sink sink)
+    : options_(options), motion_(motion), sink_(std::move(sink)) {}
+
+void FixedLagSmoother::push(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks) {
+  if (!frames_.empty() && stamp_ns < frames_.back().stamp_ns) stamp_ns = frames_.back().stamp_ns;  // never backwards
+  frames_.push_back({stamp_ns, update_seq, tracks});
+  max_held_ = std::max(max_held_, frames_.size());
+  const auto lag_ns = static_cast<int64_t>(options_.lag_s * 1e9);
+  if (stamp_ns - frames_.front().stamp_ns >= 2 * lag_ns) smoothAndRelease(stamp_ns - lag_ns);
+}
+
+void FixedLagSmoother::flush() {
+  if (frames_.empty()) return;
+  smoothAndRelease(frames_.back().stamp_ns + 1);
+}
+
+void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
+  // Occurrences of each track in the held frames, oldest first.
+  std::map<int64_t, std::vector<std::pair<std::size_t, std::size_t>>> chains;
+  std::size_t release = 0;
+  while (release < frames_.size() && frames_[release].stamp_ns < until_ns) ++release;
+  for (std::size_t f = 0; f < frames_.size(); ++f)
+    for (std::size_t k = 0; k < frames_[f].tracks.size(); ++k) chains[frames_[f].tracks[k].id].push_back({f, k});
+  // Smoothed copies of the frames to release.
+  std::vector<std::vector<TrackView>> out(release);
+  std::vector<std::vector<char>> drop(release);
+  for (std::size_t f = 0; f < release; ++f) {
+    out[f] = frames_[f].tracks;
+    drop[f].assign(out[f].size(), 0);
+  }
+  const std::size_t newest = frames_.size() - 1;
+  for (const auto& [id, chain] : chains) {
+    if (chain.front().first >= release) continue;  // nothing of it leaves now
+    // Hidden rows of a track that ended before it was seen again: the person
+    // left (or was lost) while hidden; where they were is a guess, not a path.
+    if (options_.drop_unresolved_hidden && chain.back().first < newest) {
+      const int64_t last_seen = frames_[chain.back().first].tracks[chain.back().second].last_seen_ns;
+      for (const auto& [f, k] : chain)
+        if (f < release && frames_[f].tracks[k].state == TrackState::kOccluded &&
+            frames_[f].tracks[k].last_seen_ns >= last_seen)
+          drop[f][k] = 1;
+    }
+    // Backwards from the newest occurrence (its filtered state).
+    Vector4d xs = frames_[chain.back().first].tracks[chain.back().second].x;
+    Matrix4d Ps = frames_[chain.back().first].tracks[chain.back().second].P;
+    for (std::size_t n = chain.size() - 1; n-- > 0;) {
+      const auto [f, k] = chain[n];
+      const TrackView& cur = frames_[f].tracks[k];
+      const double dt = static_cast<double>(frames_[chain[n + 1].first].stamp_ns - frames_[f].stamp_ns) * 1e-9;
+      const Matrix4d F = CvKalman::transition(dt);
+      const Matrix4d Pp = F * cur.P * F.transpose() + CvKalman::processNoise(dt, motion_.accel_psd_m2ps3);
+      // C = P_f F' Pp^-1 (Pp symmetric positive definite).
+      const Matrix4d C = Pp.ldlt().solve(F * cur.P).transpose();
+      xs = cur.x + C * (xs - F * cur.x);
+      Ps = cur.P + C * (Ps - Pp) * C.transpose();
+      Ps = 0.5 * (Ps + Ps.transpose());
+      if (f < release) {
+        out[f][k].x = xs;
+        out[f][k].P = Ps;
+      }
+    }
+  }
+  for (std::size_t f = 0; f < release; ++f) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < out[f].size(); ++k)
+      if (!drop[f][k]) out[f][n++] = out[f][k];
+    out[f].resize(n);
+    dropped_ += static_cast<int64_t>(drop[f].size() - n);
+    sink_(frames_[f].stamp_ns, frames_[f].update_seq, out[f]);
+  }
+  frames_.erase(frames_.begin(), frames_.begin() + static_cast<std::ptrdiff_t>(release));
+}
+
+}  // namespace laflector::tracking

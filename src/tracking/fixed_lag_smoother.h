@@ -1,0 +1,65 @@
+#pragma once
+/// @file Offline output of the tracker: a streaming fixed-lag
+/// Rauch-Tung-Striebel smoother over the tracker's per-update snapshots.
+///
+/// Every snapshot (one per tracker update: the established tracks with their
+/// filtered mean and covariance) is held until `lag_s` of later snapshots
+/// exist, then released with each track's state smoothed backwards through
+/// everything seen since (x_s(k) = x_f(k) + C_k (x_s(k+1) - F x_f(k)),
+/// C_k = P_f(k) F' (F P_f(k) F' + Q)^-1, the constant-velocity F and Q of
+/// MotionOptions). A hidden stretch (predictions only) is pulled onto the
+/// path between where the person went out of sight and where they came back.
+///
+/// Memory is bounded by the lag: at most 2 * lag_s of snapshots are held,
+/// whatever the recording's length. The smoother runs over the held block
+/// once per lag_s (not once per snapshot), releasing its older half.
+///
+/// The smoother knows what the online tracker could not: whether a hidden
+/// person came back. Occluded rows of a track that ended without being seen
+/// again (the person left, or was lost, while hidden) are left out
+/// (SmoothingOptions::drop_unresolved_hidden); a hidden stretch that ends in
+/// re-acquisition is kept and smoothed.
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <vector>
+
+#include "tracking/tracker.h"
+#include "tracking/tracker_options.h"
+
+namespace laflector::tracking {
+
+class FixedLagSmoother {
+ public:
+  /// One released snapshot: the same tracks as pushed, x and P smoothed.
+  using Sink = std::function<void(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks)>;
+
+  FixedLagSmoother(const SmoothingOptions& options, const MotionOptions& motion, Sink sink);
+  /// Snapshots in time order (a stale stamp is released as is, unsmoothed).
+  void push(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks);
+  /// Releases everything held (end of the input).
+  void flush();
+  std::size_t held() const { return frames_.size(); }
+  std::size_t maxHeld() const { return max_held_; }
+  /// Occluded rows left out (SmoothingOptions::drop_unresolved_hidden).
+  int64_t droppedHidden() const { return dropped_; }
+
+ private:
+  struct Frame {
+    int64_t stamp_ns;
+    int64_t update_seq;
+    std::vector<TrackView> tracks;
+  };
+  /// RTS backwards over frames_, then releases frames older than `until_ns`.
+  void smoothAndRelease(int64_t until_ns);
+
+  SmoothingOptions options_;
+  MotionOptions motion_;
+  Sink sink_;
+  std::deque<Frame> frames_;
+  std::size_t max_held_ = 0;
+  int64_t dropped_ = 0;
+};
+
+}  // namespace laflector::tracking

@@ -1,0 +1,118 @@
+#include "tracking/fixed_lag_smoother.h"
+
+#include <gtest/gtest.h>
+
+namespace laflector::tracking {
+namespace {
+
+constexpr int64_t kMs = 1000000;
+
+/// One person walking along x at 1 m/s, seen at 10 Hz except while hidden
+/// between 2 s and 3.5 s, where the tracker coasts (occluded) on a velocity
+/// that is 30 % low (it entered the hiding place slowing down in its view).
+struct Walk {
+  std::vector<std::vector<TrackView>> frames;
+  std::vector<double> truth_x;
+};
+
+Walk walk() {
+  Walk w;
+  MotionOptions motion;
+  CvKalman kf(motion, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity() * 1e-4);
+  for (int k = 0; k <= 60; ++k) {
+    const double t = 0.1 * k;
+    if (k > 0) kf.predict(0.1);
+    const bool hidden = t > 2.0 && t < 3.5;
+    if (k == 21) kf.scaleVelocity(0.7);
+    if (!hidden) kf.update(Eigen::Vector2d(t, 0.0), Eigen::Matrix2d::Identity() * 0.03 * 0.03);
+    TrackView v;
+    v.id = 7;
+    v.state = hidden ? TrackState::kOccluded : TrackState::kConfirmed;
+    v.x = kf.mean();
+    v.P = kf.covariance();
+    w.frames.push_back({v});
+    w.truth_x.push_back(t);
+  }
+  return w;
+}
+
+TEST(FixedLagSmootherTest, FillsTheHiddenStretchOnThePathAndKeepsEveryRow) {
+  const Walk w = walk();
+  SmoothingOptions so;
+  so.lag_s = 1.0;
+  std::vector<std::pair<int64_t, std::vector<TrackView>>> out;
+  FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t t, int64_t, const std::vector<TrackView>& v) { out.push_back({t, v}); });
+  double worst_filtered = 0, worst_smoothed = 0;
+  for (std::size_t k = 0; k < w.frames.size(); ++k) {
+    sm.push(static_cast<int64_t>(k) * 100 * kMs, static_cast<int64_t>(k), w.frames[k]);
+    EXPECT_LE(sm.held(), 21u) << "at most 2 * lag of updates held";
+  }
+  sm.flush();
+  ASSERT_EQ(out.size(), w.frames.size());  // every update released once, in order
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].first, static_cast<int64_t>(k) * 100 * kMs);
+    ASSERT_EQ(out[k].second.size(), 1u);
+    EXPECT_EQ(out[k].second[0].state, w.frames[k][0].state);  // states as tracked
+    if (w.frames[k][0].state == TrackState::kOccluded) {
+      worst_filtered = std::max(worst_filtered, std::abs(w.frames[k][0].x(0) - w.truth_x[k]));
+      worst_smoothed = std::max(worst_smoothed, std::abs(out[k].second[0].x(0) - w.truth_x[k]));
+    }
+  }
+  EXPECT_GT(worst_filtered, 0.35);  // the online prediction lags behind the person
+  EXPECT_LT(worst_smoothed, 0.12);  // the smoothed one walks with them
+}
+
+// A person hidden at the end of their track who is never seen again (they
+// left, or were lost, while hidden): offline, their occluded rows are left
+// out; the hidden stretch of one who comes back is kept (the first test).
+TEST(FixedLagSmootherTest, HiddenRowsOfATrackThatEndsUnseenAreLeftOut) {
+  auto run = [](bool drop) {
+    SmoothingOptions so;
+    so.lag_s = 1.0;
+    so.drop_unresolved_hidden = drop;
+    int64_t occluded_out = 0, rows = 0;
+    FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t, int64_t, const std::vector<TrackView>& v) {
+      for (const auto& t : v) {
+        ++rows;
+        occluded_out += t.state == TrackState::kOccluded;
+      }
+    });
+    for (int k = 0; k < 60; ++k) {
+      std::vector<TrackView> tracks;
+      if (k < 40) {  // seen until k = 19, then hidden until deleted at k = 40
+        TrackView v;
+        v.id = 3;
+        v.x(0) = 0.1 * std::min(k, 19);
+        v.last_seen_ns = std::min(k, 19) * 100 * kMs;
+        v.state = k <= 22 ? TrackState::kConfirmed : TrackState::kOccluded;
+        tracks.push_back(v);
+      }
+      sm.push(k * 100 * kMs, k, tracks);
+    }
+    sm.flush();
+    EXPECT_EQ(sm.droppedHidden(), drop ? 17 : 0);
+    return std::make_pair(rows, occluded_out);
+  };
+  EXPECT_EQ(run(true), std::make_pair(int64_t{23}, int64_t{0}));
+  EXPECT_EQ(run(false), std::make_pair(int64_t{40}, int64_t{17}));
+}
+
+TEST(FixedLagSmootherTest, HoldsAtMostTwiceTheLagWhateverTheLength) {
+  SmoothingOptions so;
+  so.lag_s = 0.5;
+  int64_t released = 0;
+  FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t, int64_t, const std::vector<TrackView>&) { ++released; });
+  TrackView v;
+  for (int k = 0; k < 5000; ++k) {
+    v.x(0) = 0.01 * k;
+    sm.push(static_cast<int64_t>(k) * 10 * kMs, k, {v});
+  }
+  EXPECT_LE(sm.maxHeld(), 101u);
+  EXPECT_GE(released, 5000 - 101);
+  sm.flush();
+  EXPECT_EQ(released, 5000);
+  EXPECT_EQ(sm.held(), 0u);
+}
+
+}  // namespace
+}  // namespace laflector::tracking
