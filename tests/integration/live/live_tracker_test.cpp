@@ -131,6 +131,7 @@ tracker_app::OfflineResult offlineRun() {
   o.input = recordingDir() + "/scans.lcmlog";
   o.reorder_window_s = kReorderS;
   o.warmup_s = 0.0;  // live has no warm-up pass
+  o.smooth = false;  // live publishes the online estimate, not the fixed-lag smoothed tracks
   o.quiet = true;
   return tracker_app::runOfflineFile(o);
 }

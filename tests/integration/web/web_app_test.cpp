@@ -64,7 +64,7 @@ laflector_lcm::tracks_t sceneFrame(int k) {
   m.utime = 1700000000000000 + static_cast<int64_t>(k) * 66667;
   m.update_seq = k;
   const double x = 7.02 - 0.1 * k;  // 0.1 m a frame
-  m.tracks = {track(10, x, 0.5, -1.5, 0.0), track(20, 1.25, 1.75, 0.0, 0.0, track_t::STATE_COASTING),
+  m.tracks = {track(10, x, 0.5, -1.5, 0.0), track(20, 1.25, 1.75, 0.0, 0.0, track_t::STATE_OCCLUDED),
               track(30, 3.0, 3.0, 0.0, 0.0, track_t::STATE_TENTATIVE)};
   m.ntracks = static_cast<int32_t>(m.tracks.size());
   return m;
@@ -108,7 +108,7 @@ void expectFrameState(const json& j, int k) {
   const double x = 7.02 - 0.1 * k;
   EXPECT_EQ(j["tracks"], json::parse("[{\"id\":10,\"x\":" + json(x).dump() +
                                      ",\"y\":0.5,\"vx\":-1.5,\"vy\":0.0,\"state\":\"confirmed\"},"
-                                     "{\"id\":20,\"x\":1.25,\"y\":1.75,\"vx\":0.0,\"vy\":0.0,\"state\":\"coasting\"}]"))
+                                     "{\"id\":20,\"x\":1.25,\"y\":1.75,\"vx\":0.0,\"vy\":0.0,\"state\":\"occluded\"}]"))
       << "frame " << k;
   EXPECT_EQ(j["people"], 2);
   EXPECT_EQ(j["utime"], sceneFrame(k).utime);

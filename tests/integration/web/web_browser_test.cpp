@@ -58,7 +58,7 @@ struct Receipts {
 std::map<int64_t, std::pair<double, double>> people(const laflector_lcm::tracks_t& m) {
   std::map<int64_t, std::pair<double, double>> out;
   for (const auto& t : m.tracks)
-    if ((t.state == laflector_lcm::track_t::STATE_CONFIRMED || t.state == laflector_lcm::track_t::STATE_COASTING) &&
+    if ((t.state == laflector_lcm::track_t::STATE_CONFIRMED || t.state == laflector_lcm::track_t::STATE_OCCLUDED) &&
         std::isfinite(t.x) && std::isfinite(t.y))
       out[t.id] = {t.x, t.y};
   return out;

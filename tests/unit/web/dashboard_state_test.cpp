@@ -70,17 +70,17 @@ TEST(DashboardStateTest, StateObjectHasTheExactPeopleZonesAndLines) {
   const auto site = site::parseSite(kSite, "office.yaml");
   DashboardState st(site);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // 1 in the desk, 2 tentative (not a person), 3 coasting right of the door, its velocity unknown.
+  // 1 in the desk, 2 tentative (not a person), 3 occluded (hidden) right of the door, its velocity unknown.
   ASSERT_TRUE(st.onTracks(frame(1000000, 7,
                                 {track(1, 1.5, 0.5, 0.25, -0.5), track(2, 1.0, 1.0, 0, 0, track_t::STATE_TENTATIVE),
-                                 track(3, 6.0, 0.25, nan, 1.0, track_t::STATE_COASTING)}),
+                                 track(3, 6.0, 0.25, nan, 1.0, track_t::STATE_OCCLUDED)}),
                           42));
   json j = st.state(100);
   EXPECT_EQ(j["utime"], 1000000);
   EXPECT_EQ(j["seq"], 7);
   EXPECT_EQ(j["recv_utime"], 42);
   EXPECT_EQ(j["tracks"], json::parse(R"([{"id":1,"x":1.5,"y":0.5,"vx":0.25,"vy":-0.5,"state":"confirmed"},
-                                         {"id":3,"x":6.0,"y":0.25,"vx":0.0,"vy":1.0,"state":"coasting"}])"));
+                                         {"id":3,"x":6.0,"y":0.25,"vx":0.0,"vy":1.0,"state":"occluded"}])"));
   EXPECT_EQ(j["people"], 2);
   EXPECT_EQ(j["zones"], json::parse(R"({"desk":1})"));
   EXPECT_EQ(j["lines"], json::parse(R"({"door":{"entries":0,"exits":0}})"));
