@@ -31,7 +31,13 @@ class EvidenceView : public tracking::StaticEvidence {
  public:
   explicit EvidenceView(const mapping::EvidenceGrid& g) : g_(g) {}
   bool isStatic(const Eigen::Vector2d& p) const override { return g_.isStatic(p); }
-  bool seenFree(const Eigen::Vector2d& p) const override { return g_.seenFree(p); }
+  // "Never seen free" is evidence only once the grid has seen the site for a
+  // while (kMinInsertions scans): a live start or a viewer without the
+  // warm-up pass, and sensors that send only detections, give no verdict.
+  bool seenFree(const Eigen::Vector2d& p) const override {
+    return g_.scansInserted() < kMinInsertions || g_.seenFree(p);
+  }
+  static constexpr int64_t kMinInsertions = 10;
 
  private:
   const mapping::EvidenceGrid& g_;
