@@ -1,30 +1,12 @@
 #include "scenario_score.h"
 
 #include "testing/test_util.h"
+#include "vector_source.h"
 
 #include <cstdlib>
 #include <fstream>
 
 namespace laflector::tracker_app {
-
-namespace {
-
-class VectorSource : public sensors::ScanSource {
- public:
-  explicit VectorSource(const std::vector<sensors::Scan>& scans) : scans_(scans) {}
-  bool next(sensors::Scan& out) override {
-    if (k_ >= scans_.size()) return false;
-    out = scans_[k_++];
-    return true;
-  }
-  std::string describe() const override { return "simulated scans"; }
-
- private:
-  const std::vector<sensors::Scan>& scans_;
-  std::size_t k_ = 0;
-};
-
-}  // namespace
 
 ScenarioScore scoreScenario(const std::string& name, int run, double duration_s, const std::string& model,
                             bool keep_sim, bool exclude_unseen, uint64_t seed) {

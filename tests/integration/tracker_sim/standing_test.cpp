@@ -13,25 +13,11 @@
 #include "maptool/map_job.h"
 #include "sim/simulate.h"
 #include "testing/test_util.h"
+#include "vector_source.h"
 #include "tracker_app/offline.h"
 
 namespace laflector::tracker_app {
 namespace {
-
-class VectorSource : public sensors::ScanSource {
- public:
-  explicit VectorSource(const std::vector<sensors::Scan>& scans) : scans_(scans) {}
-  bool next(sensors::Scan& out) override {
-    if (k_ >= scans_.size()) return false;
-    out = scans_[k_++];
-    return true;
-  }
-  std::string describe() const override { return "simulated scans"; }
-
- private:
-  const std::vector<sensors::Scan>& scans_;
-  std::size_t k_ = 0;
-};
 
 /// Per person: visible ground-truth frames with a confirmed track within 0.5 m.
 std::map<int64_t, double> recallPerPerson(const sim::SimOutput& sim, const OfflineResult& r) {
