@@ -195,6 +195,15 @@ Ros1BagWriter::~Ros1BagWriter() {
 }
 
 void Ros1BagWriter::write(const std::string& topic, const Scan& scan, const std::string& frame_id) {
+  if (impl_->closed) throw Error(impl_->path + ": write after close");
+  const std::vector<uint8_t> msg = encodeRos1LaserScan(scan, frame_id, impl_->header_seq[topic]++);
+  writeMessage(topic, kRos1LaserScanType, kRos1LaserScanMd5, kLaserScanDefinition,
+               scan.record_stamp_ns != 0 ? scan.record_stamp_ns : scan.stamp_ns, msg);
+}
+
+void Ros1BagWriter::writeMessage(const std::string& topic, const std::string& type, const std::string& md5,
+                                 const std::string& definition, int64_t record_stamp_ns,
+                                 const std::vector<uint8_t>& msg, bool latching) {
   Impl& m = *impl_;
   if (m.closed) throw Error(m.path + ": write after close");
   auto it = m.connections.find(topic);
@@ -204,15 +213,14 @@ void Ros1BagWriter::write(const std::string& topic, const Scan& scan, const std:
     c.id = static_cast<uint32_t>(m.connections.size());
     c.topic = topic;
     Header ch;  // connection header: same field encoding as a record header
-    ch.add("topic", topic).add("type", std::string(kRos1LaserScanType))
-        .add("md5sum", std::string(kRos1LaserScanMd5))
-        .add("message_definition", std::string(kLaserScanDefinition));
+    ch.add("topic", topic).add("type", type).add("md5sum", md5).add("message_definition", definition);
+    if (latching) ch.add("latching", std::string("1"));
     c.header = ch.bytes();
     it = m.connections.emplace(topic, std::move(c)).first;
     new_conn = true;
   }
   const ConnectionInfo& conn = it->second;
-  const RosTime t = toRosTime(scan.record_stamp_ns != 0 ? scan.record_stamp_ns : scan.stamp_ns);
+  const RosTime t = toRosTime(record_stamp_ns);
   if (m.chunk_empty) {
     m.chunk_start = m.chunk_end = t;
     m.chunk_empty = false;
@@ -229,7 +237,6 @@ void Ros1BagWriter::write(const std::string& topic, const Scan& scan, const std:
   const uint32_t offset = static_cast<uint32_t>(m.chunk.size());
   Header h;
   h.op(0x02).add("conn", conn.id).add("time", t);
-  const std::vector<uint8_t> msg = encodeRos1LaserScan(scan, frame_id, m.header_seq[topic]++);
   appendRecord(m.chunk, h, msg.data(), msg.size());
   m.chunk_index[conn.id].push_back({t, offset});
   if (m.chunk.size() >= m.options.chunk_threshold_bytes) m.flushChunk();

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sensors/scan.h"
 
@@ -29,6 +30,13 @@ class Ros1BagWriter {
   /// Appends one scan on `topic` (header.stamp = scan.header_stamp_ns, or
   /// stamp_ns when 0; record time = scan.record_stamp_ns, or stamp_ns when 0).
   void write(const std::string& topic, const Scan& scan, const std::string& frame_id);
+  /// Appends one message of any type on `topic`: `msg` is its ROS 1
+  /// serialisation, `type`/`md5`/`definition` go into the connection header
+  /// (taken from the first message on the topic), recorded at record_stamp_ns.
+  /// `latching`: the connection is marked latched (e.g. /tf_static).
+  void writeMessage(const std::string& topic, const std::string& type, const std::string& md5,
+                    const std::string& definition, int64_t record_stamp_ns, const std::vector<uint8_t>& msg,
+                    bool latching = false);
   /// Writes chunk info, connection records and the index; idempotent.
   void close();
 

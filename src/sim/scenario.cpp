@@ -27,7 +27,8 @@ namespace {
 using Eigen::Vector2d;
 
 const std::vector<std::string> kNames = {"single", "two",   "crossing", "behind", "multi",  "crowd",
-                                         "standing", "faults", "pairs", "queue", "groups", "closepass"};
+                                         "standing", "faults", "pairs", "queue", "groups", "closepass",
+                                         "robot", "robot_empty"};
 
 struct Box2 {
   Vector2d lo, hi;
@@ -757,6 +758,145 @@ std::vector<SensorSpec> perimeterSensors(const Eigen::Vector2d& lo, const Eigen:
   return out;
 }
 
+namespace {
+
+/// The robot's loop around the shelves of sim_robot, counter-clockwise;
+/// s = 0 is where the arc of the south-west corner begins.
+Route robotRoute() { return Route({{2.5, 2.0}, {13.5, 2.0}, {13.5, 8.0}, {2.5, 8.0}}, true, 1.2); }
+
+/// robot and robot_empty: the platform, its drive, odometry errors and LiDARs.
+void makeRobotPlatform(Scenario& sc, Rng& r) {
+  sc.duration_s = 60.0;
+  PlatformSpec& pf = sc.platform;
+  pf.enabled = true;
+  pf.route = robotRoute();
+  DriveProfile dp;
+  dp.s0_m = 1.2 * 0.5 * geometry::kPi + r.uniform(0.5, 1.5);  // on the south leg, heading east
+  dp.t_start_s = 2.0;
+  dp.cruise_mps = r.uniform(0.5, 0.7);
+  dp.stops.push_back({r.uniform(25.0, 35.0), r.uniform(3.0, 5.0)});
+  pf.states = drive(pf.route, dp, sc.duration_s, pf.truth_rate_hz);
+  OdometryNoise& nz = pf.noise;
+  nz.scale_bias = r.uniform(-0.02, 0.02);
+  nz.yaw_bias_rad_per_m = geometry::degToRad(r.uniform(-0.3, 0.3));
+  const int slips = 1 + (r.bernoulli(0.5) ? 1 : 0);
+  for (int i = 0; i < slips; ++i) {
+    OdometryNoise::Slip sl;
+    sl.t0_s = r.uniform(5.0, 55.0);
+    sl.t1_s = sl.t0_s + r.uniform(0.4, 0.8);
+    sl.scale = r.uniform(1.3, 1.6);
+    sl.yaw_rate_radps = (r.bernoulli(0.5) ? 1.0 : -1.0) * r.uniform(0.1, 0.3);
+    nz.slips.push_back(sl);
+  }
+  // One front LiDAR; runs 4 and 5 add a rear one (clockwise in run 5, like the MiR lasers).
+  sc.sensors.push_back(sensor("front", 0.30, 0.0, 0.0, 270.0, 0.5, 15.0, 0.0, 0.25, NoReturnStyle::kInf, 20.0));
+  if (sc.run >= 4) {
+    auto rear = sensor("rear", -0.30, 0.0, 180.0, 270.0, 1.0 / 3.0, 10.0, 0.031, 0.22, NoReturnStyle::kNaN, 15.0);
+    rear.clockwise = sc.run == 5;
+    sc.sensors.push_back(rear);
+  }
+}
+
+/// Arc length of the platform at scenario time t.
+double platformS(const PlatformSpec& pf, double t) {
+  const double k = std::clamp(t, 0.0, pf.states.back().t_s) * pf.truth_rate_hz;
+  return pf.states[std::min(pf.states.size() - 1, static_cast<std::size_t>(std::llround(k)))].s_m;
+}
+
+void makeRobot(Scenario& sc, Rng& r) {
+  makeRobotPlatform(sc, r);
+  sc.description = "a robot with one or two LiDARs drives a loop among people: one walks ahead of it, one beside it "
+                   "for a while, some cross its path, some stand (wheel odometry with drift and slips)";
+  const PlatformSpec& pf = sc.platform;
+  const World& w = sc.world;
+  const double T = sc.duration_s;
+  int64_t id = 1;
+  std::vector<Vector2d> standing;  // where people stand (kept kPersonSpacingM apart)
+  auto spotFree = [&](const Vector2d& p) {
+    if (w.clearance(p) < 0.4) return false;
+    for (const auto& q : standing) if ((q - p).norm() < 1.0) return false;
+    return true;
+  };
+  // 1: walks ahead of the robot (it follows them), swaying a little off the route.
+  {
+    Person p = makePerson(id++, r);
+    const double ahead = r.uniform(1.1, 1.6), sway = r.uniform(0.05, 0.15), period = r.uniform(6.0, 10.0);
+    std::vector<PathSample> samples;
+    for (double t = 0.0; t <= T + 1e-9; t += 0.1) {
+      PathSample q;
+      q.t_s = t;
+      q.p = pf.route.offset(platformS(pf, t) + ahead, sway * std::sin(2.0 * geometry::kPi * t / period));
+      samples.push_back(q);
+    }
+    setPath(p, std::move(samples));
+    sc.people.push_back(p);
+  }
+  // 2: stands beside the route, walks along with the robot on its left for a while, stays where they part.
+  {
+    Person p = makePerson(id++, r);
+    const double t_join = r.uniform(5.0, 12.0), t_part = t_join + r.uniform(12.0, 20.0);
+    const double side = 0.7, lead = r.uniform(-0.1, 0.4);
+    std::vector<PathSample> samples;
+    for (double t = 0.0; t <= T + 1e-9; t += 0.1) {
+      PathSample q;
+      q.t_s = t;
+      q.p = pf.route.offset(platformS(pf, std::clamp(t, t_join, t_part)) + lead, side);
+      samples.push_back(q);
+    }
+    standing.push_back(samples.back().p);
+    setPath(p, std::move(samples));
+    sc.people.push_back(p);
+  }
+  // Standing by the route ahead of the robot for the whole run.
+  const int n_stand = 2 + (sc.run % 2);
+  for (int i = 0; i < n_stand; ++i) {
+    Vector2d at{0, 0};
+    bool found = false;
+    for (int k = 0; k < 200 && !found; ++k) {
+      const double s = platformS(pf, 0.0) + r.uniform(4.0, 30.0);
+      at = pf.route.offset(s, (r.bernoulli(0.5) ? 1.0 : -1.0) * r.uniform(1.2, 1.5));
+      found = spotFree(at);
+    }
+    if (!found) continue;
+    standing.push_back(at);
+    Person p = makePerson(id++, r);
+    PathBuilder b(at, 0.0, r.uniform(-geometry::kPi, geometry::kPi));
+    b.stand(T);
+    p.phases = b.build();
+    sc.people.push_back(p);
+  }
+  // Crossing the route 3.5-5 m ahead of the robot: wait on one side, cross, stay on the other.
+  const int n_cross = 3 + (sc.run % 3);
+  for (int i = 0; i < n_cross; ++i) {
+    for (int k = 0; k < 200; ++k) {
+      const double t_c = r.uniform(6.0 + 48.0 * i / n_cross, 6.0 + 48.0 * (i + 1) / n_cross);
+      const double s_c = platformS(pf, t_c) + r.uniform(3.5, 5.0);
+      const double side = r.bernoulli(0.5) ? 1.0 : -1.0, half = r.uniform(1.2, 1.5);
+      const Vector2d a = pf.route.offset(s_c, -side * half), b = pf.route.offset(s_c, side * half);
+      if (!spotFree(a) || !spotFree(b) || !segmentClear(w, a, b, 0.35)) continue;
+      const double v = walkSpeed(r);
+      Person p = makePerson(id++, r);
+      PathBuilder pb(a, 0.0);
+      pb.face(std::atan2(b.y() - a.y(), b.x() - a.x()));
+      pb.stand(std::max(0.1, t_c - 0.5 * (b - a).norm() / v));
+      pb.walkTo(b, v);
+      pb.stand(std::max(0.1, T - pb.time()));
+      p.phases = pb.build();
+      sc.people.push_back(p);
+      standing.push_back(a);
+      standing.push_back(b);
+      break;
+    }
+  }
+}
+
+void makeRobotEmpty(Scenario& sc, Rng& r) {
+  makeRobotPlatform(sc, r);
+  sc.description = "the robot's drive through the furnished floor with nobody there (no confirmed track)";
+}
+
+}  // namespace
+
 Person makeRandomPerson(int64_t id, uint64_t seed) {
   Rng r(seed);
   return makePerson(id, r);
@@ -782,7 +922,10 @@ Scenario makeScenario(const std::string& name, int run, uint64_t seed) {
     throw ConfigError("unknown scenario '" + name + "' (known: " + list + ")");
   }
   if (run < 1 || run > 5) throw ConfigError("scenario '" + name + "': run must be 1..5, not " + std::to_string(run));
-  const std::string world = name == "multi" ? "sim_lab" : name == "crowd" ? "sim_hall" : "sim_room";
+  const std::string world = name == "multi"                         ? "sim_lab"
+                            : name == "crowd"                       ? "sim_hall"
+                            : name == "robot" || name == "robot_empty" ? "sim_robot"
+                                                                       : "sim_room";
   Scenario sc = base(name, run, seed, world);
   Rng r(mixSeed(sc.rng_seed, 0x7261));  // trajectories; noise uses other streams
   if (name == "single") makeSingle(sc, r);
@@ -796,7 +939,9 @@ Scenario makeScenario(const std::string& name, int run, uint64_t seed) {
   else if (name == "pairs") makePairs(sc, r);
   else if (name == "queue") makeQueue(sc, r);
   else if (name == "groups") makeGroups(sc, r);
-  else makeClosePass(sc, r);
+  else if (name == "closepass") makeClosePass(sc, r);
+  else if (name == "robot") makeRobot(sc, r);
+  else makeRobotEmpty(sc, r);
   double max_rate = 0.0;
   for (const auto& s : sc.sensors) max_rate = std::max(max_rate, s.rate_hz);
   sc.gt_rate_hz = max_rate > 0 ? max_rate : 10.0;  // at the fastest sensor's rate

@@ -9,6 +9,7 @@
 
 #include "geometry/pose2.h"
 #include "sim/person.h"
+#include "sim/platform.h"
 #include "sim/world.h"
 
 namespace laflector::sim {
@@ -33,7 +34,7 @@ struct Fault {
 struct SensorSpec {
   std::string name;                 ///< [a-z0-9_]+, also the site sensor name
   std::string topic;                ///< ROS topic; default "/<name>/scan"
-  geometry::Pose2 pose;             ///< T_site_sensor
+  geometry::Pose2 pose;             ///< T_site_sensor; on a platform T_base_sensor (its mount)
   double fov_deg = 270.0;           ///< 360, 270, 180, ...
   double resolution_deg = 0.5;      ///< angular step between beams
   bool clockwise = false;           ///< true: angle_min = +fov/2 and a negative increment
@@ -64,6 +65,9 @@ struct Scenario {
   World world;
   std::vector<SensorSpec> sensors;
   std::vector<Person> people;
+  /// A moving platform carrying every sensor (robot, robot_empty); disabled
+  /// for the static scenarios.
+  PlatformSpec platform;
   std::string description;  ///< one line: what it tests
   /// Scenario-specific figures tests check (e.g. the crossing angle) [deg or s].
   double crossing_angle_deg = 0.0;
@@ -76,7 +80,9 @@ struct Scenario {
 /// multi, crowd, standing, faults, then what breaks real flows: pairs (pairs
 /// walking side by side), queue (people in single file passing one sensor),
 /// groups (people standing in groups for minutes among walkers), closepass
-/// (two people passing 0.3 m apart).
+/// (two people passing 0.3 m apart), then the moving platform: robot (a
+/// robot with one or two LiDARs drives through a furnished floor among
+/// people) and robot_empty (the same drive with nobody there).
 const std::vector<std::string>& scenarioNames();
 /// "built-in scenario: single, two, ..." for the --scenario help text.
 std::string scenarioHelp();

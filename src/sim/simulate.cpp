@@ -14,9 +14,11 @@
 
 #include "common/error.h"
 #include "common/time.h"
+#include "mapping/static_map.h"
 #include "sensors/lcm_scan_codec.h"
 #include "sim/raycast.h"
 #include "sim/rng.h"
+#include "sim/ros_platform_messages.h"
 #include "sim/trajectories.h"
 #ifdef LAFLECTOR_SIM_HAVE_BAG
 #include "sensors/ros1_bag_writer.h"
@@ -48,10 +50,14 @@ struct SensorView {
   std::vector<double> static_range;
 };
 
-SensorView makeView(const World& world, const SensorSpec& s) {
+StaticScene sceneFor(const World& world, const SensorSpec& s) {
+  return StaticScene(world.staticSegments(s.mount_height_m), world.staticCircles(s.mount_height_m));
+}
+
+/// `s.pose` is T_site_sensor (for a sensor on a platform: at this scan).
+SensorView makeView(const StaticScene& scene, const SensorSpec& s) {
   SensorView v;
   v.origin = s.pose.translation();
-  const StaticScene scene(world.staticSegments(s.mount_height_m), world.staticCircles(s.mount_height_m));
   const int n = s.beamCount();
   const float amin = s.angleMinRad(), inc = s.angleIncrementRad();
   v.dirs.resize(n);
@@ -170,8 +176,9 @@ std::string fmt(const char* f, double v) {
 
 sensors::Scan simulateScan(const Scenario& sc, std::size_t si, double t_s, uint64_t noise_seed,
                            std::vector<int64_t>* hits) {
-  const SensorSpec& s = sc.sensors.at(si);
-  const SensorView v = makeView(sc.world, s);
+  SensorSpec s = sc.sensors.at(si);
+  if (sc.platform.enabled) s.pose = sc.platform.poseAt(t_s) * s.pose;
+  const SensorView v = makeView(sceneFor(sc.world, s), s);
   std::vector<double> range;
   std::vector<int> owner;
   castScan(sc, s, v, bodiesAt(sc, t_s), range, owner);
@@ -215,7 +222,9 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
   }
   for (std::size_t si = 0; si < sc.sensors.size(); ++si) {
     const SensorSpec& s0 = sc.sensors[si];
-    const SensorView v0 = makeView(sc.world, s0);
+    const StaticScene scene = sceneFor(sc.world, s0);
+    const bool moving = sc.platform.enabled;
+    const SensorView v0 = moving ? SensorView{} : makeView(scene, s0);
     // After a bump the sensor scans from its new pose.
     SensorSpec s1 = s0;
     double bump_t = std::numeric_limits<double>::infinity();
@@ -225,7 +234,9 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
       s1.pose = s0.pose * b.delta;
       out.site_bumped.sensors[si].pose = s1.pose;
     }
-    const SensorView v1 = std::isfinite(bump_t) ? makeView(sc.world, s1) : v0;
+    const SensorView v1 = std::isfinite(bump_t) && !moving ? makeView(scene, s1) : v0;
+    SensorSpec s_now;  // a sensor on the platform: its site pose at this scan
+    SensorView v_now;
     const int64_t period = periodNs(s0.rate_hz);
     const int64_t phase = secondsToNs(s0.phase_s);
     std::vector<double> range;
@@ -234,8 +245,17 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
       const int64_t t_ns = phase + k * period;
       const double t = nsToSeconds(t_ns) - lead;  // scenario time
       const bool bumped = t >= bump_t;
-      const SensorSpec& s = bumped ? s1 : s0;
-      const SensorView& v = bumped ? v1 : v0;
+      const SensorSpec* sp = bumped ? &s1 : &s0;
+      const SensorView* vp = bumped ? &v1 : &v0;
+      if (moving) {
+        s_now = *sp;
+        s_now.pose = sc.platform.poseAt(t) * sp->pose;
+        v_now = makeView(scene, s_now);
+        sp = &s_now;
+        vp = &v_now;
+      }
+      const SensorSpec& s = *sp;
+      const SensorView& v = *vp;
       if (faultActive(s, Fault::Kind::kStop, t)) continue;
       castScan(sc, s, v, bodiesAt(sc, t), range, owner);
       Rng rng(mixSeed(mixSeed(sc.rng_seed, 1000 + si), static_cast<uint64_t>(k)));
@@ -304,6 +324,16 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
       out.ground_truth.push_back(row);
     }
   }
+  if (sc.platform.enabled) {
+    for (int64_t f = 0; f < n_frames; ++f) {
+      const double t = nsToSeconds(f * gt_period) - lead;
+      out.platform_truth.push_back({sc.epoch_ns + f * gt_period, sc.platform.poseAt(t)});
+    }
+    if (opt.odometry) {
+      out.odometry = simulateOdometry(sc.platform, -lead, nsToSeconds(duration_ns) - lead,
+                                      sc.epoch_ns + secondsToNs(lead), mixSeed(sc.rng_seed, 0x0D0));
+    }
+  }
   return out;
 }
 
@@ -330,6 +360,7 @@ SensorBump parseSensorBump(const std::string& text) {
 site::Site makeSite(const Scenario& sc) {
   site::Site site;
   site.name = sc.world.name;
+  if (sc.platform.enabled) site.map = "map.yaml";  // writeOutputs() writes the world's map there
   for (const auto& s : sc.sensors) {
     site::SensorConfig c;
     c.name = s.name;
@@ -401,6 +432,81 @@ std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows) {
   return s;
 }
 
+namespace {
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw Error(path + ": cannot write");
+  f << text;
+  if (!f) throw Error(path + ": write failed");
+}
+
+/// "SEC.USEC" of a stamp, rounded to the microsecond, printed exactly.
+std::string stampText(int64_t stamp_ns) {
+  const long long us = static_cast<long long>((stamp_ns + 500) / 1000);
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%lld.%06lld", us / 1000000, us % 1000000);
+  return buf;
+}
+
+}  // namespace
+
+std::string platformTruthCsv(const std::vector<PlatformTruthRow>& rows) {
+  std::string s = "t,x,y,yaw_rad\n";
+  char buf[128];
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f\n", r.pose.x, r.pose.y, r.pose.yaw);
+    s += stampText(r.stamp_ns) + buf;
+  }
+  return s;
+}
+
+std::string odometryCsv(const std::vector<OdometrySample>& rows) {
+  std::string s = "t,x,y,yaw_rad,v_mps,w_radps\n";
+  char buf[160];
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.5f,%.5f\n", r.pose.x, r.pose.y, r.pose.yaw, r.v_mps, r.w_radps);
+    s += stampText(r.stamp_ns) + buf;
+  }
+  return s;
+}
+
+mapping::StaticMap worldMap(const Scenario& sc, double resolution_m) {
+  double h = std::numeric_limits<double>::infinity();
+  for (const auto& s : sc.sensors) h = std::min(h, s.mount_height_m);
+  if (!std::isfinite(h)) h = 0.25;
+  mapping::StaticMapOptions mo;
+  mo.resolution_m = resolution_m;
+  const Vector2d lo = sc.world.boundsMin(), hi = sc.world.boundsMax();
+  mapping::StaticMap map = mapping::StaticMap::blank(lo.x() - 0.5, hi.x() + 0.5, lo.y() - 0.5, hi.y() + 0.5, mo);
+  int cx = 0, cy = 0;
+  for (int y = 0; y < map.sizeY(); ++y) {
+    for (int x = 0; x < map.sizeX(); ++x) {
+      const Vector2d p(map.xMin() + (x + 0.5) * resolution_m, map.yMin() + (y + 0.5) * resolution_m);
+      if (p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y()) map.setCell(x, y, mapping::CellState::kFree);
+    }
+  }
+  auto mark = [&](const Vector2d& p) {
+    if (map.cellOf(p, cx, cy)) map.setCell(cx, cy, mapping::CellState::kOccupied);
+  };
+  const double step = 0.25 * resolution_m;
+  for (const auto& seg : sc.world.staticSegments(h)) {
+    const double len = (seg.b - seg.a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int i = 0; i <= n; ++i) mark(seg.a + (seg.b - seg.a) * (static_cast<double>(i) / n));
+  }
+  for (const auto& c : sc.world.staticCircles(h)) {
+    for (double r = 0.0; r <= c.radius_m + 1e-9; r += step) {
+      const int n = std::max(1, static_cast<int>(std::ceil(2.0 * geometry::kPi * r / step)));
+      for (int i = 0; i < n; ++i) {
+        const double a = 2.0 * geometry::kPi * i / n;
+        mark(c.center + r * Vector2d(std::cos(a), std::sin(a)));
+      }
+    }
+  }
+  return map;
+}
+
 void writeScanLog(const SimOutput& out, const std::string& path) {
   std::error_code ec;
   std::filesystem::remove(path, ec);
@@ -456,21 +562,42 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
 #ifdef LAFLECTOR_SIM_HAVE_BAG
   if (opt.write_bag) {
     sensors::Ros1BagWriter bag(dir + "/scans.bag");
+    const PlatformSpec& pf = sc.platform;
+    if (pf.enabled && !out.scans.empty()) {
+      // The mounts, latched once before the first scan.
+      std::vector<StampedTransform> mounts;
+      for (const auto& s : sc.sensors) mounts.push_back({out.scans.front().stamp_ns, pf.base_frame, s.name, s.pose});
+      bag.writeMessage("/tf_static", kRos1TfMessageType, kRos1TfMessageMd5, kRos1TfMessageDefinition,
+                       out.scans.front().stamp_ns, encodeRos1TfMessage(mounts), true);
+    }
+    std::size_t oi = 0;
+    uint32_t odom_seq = 0;
+    auto flushOdometry = [&](int64_t until_ns) {
+      for (; oi < out.odometry.size() && out.odometry[oi].stamp_ns <= until_ns; ++oi) {
+        const OdometrySample& o = out.odometry[oi];
+        const StampedTransform t{o.stamp_ns, pf.odom_frame, pf.base_frame, o.pose};
+        bag.writeMessage(pf.odometry_topic, kRos1OdometryType, kRos1OdometryMd5, kRos1OdometryDefinition, o.stamp_ns,
+                         encodeRos1Odometry(t, odom_seq++, o.v_mps, o.w_radps, 1e-3, 1e-3, 1e-4, 1e-4));
+        bag.writeMessage("/tf", kRos1TfMessageType, kRos1TfMessageMd5, kRos1TfMessageDefinition, o.stamp_ns,
+                         encodeRos1TfMessage({t}));
+      }
+    };
     for (const auto& scan : out.scans) {
+      flushOdometry(scan.record_stamp_ns != 0 ? scan.record_stamp_ns : scan.stamp_ns);
       const auto* cfg = out.site.findByName(scan.sensor);
       bag.write(cfg ? cfg->topic : scan.topic, scan, scan.sensor);
     }
+    flushOdometry(std::numeric_limits<int64_t>::max());
     bag.close();
   }
 #endif
-
-  {
-    const std::string path = dir + "/gt_tracks.csv";
-    std::ofstream f(path, std::ios::binary);
-    if (!f) throw Error(path + ": cannot write");
-    f << groundTruthCsv(out.ground_truth);
-    if (!f) throw Error(path + ": write failed");
+  if (sc.platform.enabled) {
+    writeText(dir + "/gt_platform.csv", platformTruthCsv(out.platform_truth));
+    writeText(dir + "/odometry.csv", odometryCsv(out.odometry));
+    worldMap(sc).saveRosMap(dir + "/map.yaml", "map.png");
   }
+
+  writeText(dir + "/gt_tracks.csv", groundTruthCsv(out.ground_truth));
   site::saveSite(out.site, dir + "/site.yaml");
   if (!opt.bumps.empty()) site::saveSite(out.site_bumped, dir + "/site_bumped.yaml");
   saveWorld(sc.world, dir + "/world.yaml");
@@ -497,10 +624,14 @@ void writeEmpty(const Scenario& sc, const SimOptions& opt, const std::string& ou
 }  // namespace
 
 std::string runSimulator(const std::string& name, int run, uint64_t seed, const std::string& out_dir,
-                         double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps) {
+                         double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps, bool odometry) {
   if (duration_s < 0 || lead_in_s < 0) throw ConfigError("--duration and --lead-in must be >= 0");
   const Scenario sc = makeScenario(name, run, seed);
+  if (!odometry && !sc.platform.enabled) {
+    throw ConfigError("--no-odometry: scenario '" + name + "' has no platform (robot, robot_empty have one)");
+  }
   SimOptions opt;
+  opt.odometry = odometry;
   opt.duration_s = duration_s;
   opt.lead_in_s = lead_in_s;
   opt.bumps = bumps;
@@ -512,7 +643,12 @@ std::string runSimulator(const std::string& name, int run, uint64_t seed, const 
   std::ostringstream o;
   o << "laflector-sim: " << name << " run " << run << " seed " << seed << ": " << sc.sensors.size() << " sensors, "
     << out.scans.size() << " scans, " << ids.size() << " people, "
-    << fmt("%.1f", lead_in_s + (opt.duration_s > 0 ? opt.duration_s : sc.duration_s)) << " s -> " << out_dir;
+    << fmt("%.1f", lead_in_s + (opt.duration_s > 0 ? opt.duration_s : sc.duration_s)) << " s";
+  if (sc.platform.enabled) {
+    o << ", platform drives " << fmt("%.1f", sc.platform.states.back().s_m - sc.platform.states.front().s_m) << " m, "
+      << (out.odometry.empty() ? std::string("no odometry") : std::to_string(out.odometry.size()) + " odometry messages");
+  }
+  o << " -> " << out_dir;
   return o.str();
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/static_map.h"
 #include "sensors/scan.h"
 #include "sim/scenario.h"
 #include "site/site.h"
@@ -47,6 +48,15 @@ struct SimOptions {
   /// Sensors bumped mid-recording (at most one bump per sensor); each must
   /// name a scenario sensor (ConfigError otherwise).
   std::vector<SensorBump> bumps;
+  /// A scenario with a platform: simulate its wheel odometry (false:
+  /// laflector-sim --no-odometry, a robot that reports none).
+  bool odometry = true;
+};
+
+/// The platform's true pose at one ground-truth frame.
+struct PlatformTruthRow {
+  int64_t stamp_ns = 0;   ///< frame time on the scan clock
+  geometry::Pose2 pose;   ///< T_site_base
 };
 
 /// One person in one ground-truth frame.
@@ -71,6 +81,11 @@ struct SimOutput {
   std::vector<GroundTruthRow> ground_truth;  ///< sorted by (stamp_ns, person_id)
   /// Per scan (same index as `scans`): person ids hit by at least one beam.
   std::vector<std::vector<int64_t>> scan_hits;
+  /// With a platform: its true pose at every ground-truth frame, and its wheel
+  /// odometry (T_odom_base, odom = the pose at scenario time 0; empty
+  /// without odometry).
+  std::vector<PlatformTruthRow> platform_truth;
+  std::vector<OdometrySample> odometry;
 };
 
 /// Simulates the whole scenario (deterministic; no I/O).
@@ -87,12 +102,24 @@ site::Site makeSite(const Scenario& scenario);
 
 /// Writes DIR/scans.lcmlog (SCAN_<name> and GROUND_TRUTH), DIR/scans.bag,
 /// DIR/gt_tracks.csv, DIR/site.yaml and DIR/world.yaml (and, with bumps,
-/// DIR/site_bumped.yaml: the true poses after them); creates DIR.
+/// DIR/site_bumped.yaml: the true poses after them); creates DIR. With a
+/// platform also DIR/gt_platform.csv, DIR/odometry.csv, DIR/map.yaml +
+/// map.png (the site's `map:`), and in scans.bag /odom (nav_msgs/Odometry),
+/// /tf (odom -> base_link) at the odometry rate and /tf_static (base_link ->
+/// each sensor's frame = its name) before the first scan.
 void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions& options = {});
 /// The same world and sensors with nobody in it for `seconds`, stamped in
 /// [epoch - seconds, epoch) (before the scene), with other noise; faults and
 /// bumps are left out. Its scans are what an empty-site recording gives.
 SimOutput simulateEmpty(const Scenario& scenario, double seconds);
+/// gt_platform.csv: header `t,x,y,yaw_rad`, the platform's true pose (site frame) per ground-truth frame.
+std::string platformTruthCsv(const std::vector<PlatformTruthRow>& rows);
+/// odometry.csv: header `t,x,y,yaw_rad,v_mps,w_radps`, the wheel odometry as reported (odom frame).
+std::string odometryCsv(const std::vector<OdometrySample>& rows);
+/// The world's occupancy map in the lowest sensor's scan plane (occupied:
+/// walls and what stands in the plane; free: inside the walls' bounds;
+/// unknown around them), as written to DIR/map.yaml for a platform scenario.
+mapping::StaticMap worldMap(const Scenario& scenario, double resolution_m = 0.05);
 /// Writes the scans (SCAN_<name>) and ground truth (GROUND_TRUTH) of `out` as an LCM log.
 void writeScanLog(const SimOutput& out, const std::string& path);
 /// The gt CSV text: header `t,person_id,x,y,vx,vy,sitting,visible,hits`,
@@ -103,7 +130,7 @@ std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows);
 /// recording). Returns a one-line summary.
 std::string runSimulator(const std::string& scenario, int run, uint64_t seed, const std::string& out_dir,
                          double duration_s = 0.0, double lead_in_s = 0.0,
-                         const std::vector<SensorBump>& bumps = {});
+                         const std::vector<SensorBump>& bumps = {}, bool odometry = true);
 
 /// laflector-sim --trajectories FILE [--window START,DUR] [--sensors N]
 /// [--seed S]: reads FILE (sim/trajectories.h), simulates the window (the

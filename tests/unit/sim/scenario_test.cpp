@@ -45,7 +45,8 @@ TEST(Scenario, EveryScenarioRunOneHasTheRightCounts) {
   const std::vector<Expect> expect = {{"single", 1, 1, 2},   {"two", 2, 1, 2},    {"crossing", 2, 1, 2},
                                       {"behind", 1, 1, 2},   {"multi", 6, 3, 4},  {"crowd", 30, 6, 6},
                                       {"standing", 3, 1, 2}, {"faults", 2, 1, 2},  {"pairs", 12, 4, 4},
-                                      {"queue", 15, 1, 1},   {"groups", 12, 4, 4}, {"closepass", 2, 2, 2}};
+                                      {"queue", 15, 1, 1},   {"groups", 12, 4, 4}, {"closepass", 2, 2, 2},
+                                      {"robot", 9, 1, 1},    {"robot_empty", 0, 1, 1}};
   ASSERT_EQ(expect.size(), scenarioNames().size());
   for (const auto& e : expect) {
     SCOPED_TRACE(e.name);
@@ -78,7 +79,8 @@ TEST(Scenario, EveryScenarioRunOneHasTheRightCounts) {
     for (const auto& [id, rows] : tracksOf(out)) {
       for (std::size_t i = 1; i < rows.size(); ++i) {
         const double v = std::hypot(rows[i].vx, rows[i].vy);
-        if (v > 0.0) {
+        // People walking with the robot start from rest at its pace.
+        if (v > 0.0 && !sc.platform.enabled) {
           EXPECT_GE(v, 0.5) << "person " << id;
           EXPECT_LE(v, 1.5) << "person " << id;
         }
@@ -95,7 +97,8 @@ TEST(Scenario, EveryScenarioRunOneHasTheRightCounts) {
       ++in_plane;
       seen += r.visible();
     }
-    EXPECT_GT(seen, 0.7 * in_plane);
+    // A robot's forward laser leaves the people it passed unseen (about half).
+    if (in_plane > 0) EXPECT_GT(seen, (sc.platform.enabled ? 0.45 : 0.7) * in_plane);
   }
 }
 
