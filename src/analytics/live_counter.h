@@ -16,6 +16,7 @@ namespace laflector::analytics {
 struct LivePerson {
   int64_t id = 0;
   double x_m = 0.0, y_m = 0.0;  ///< site frame [m]
+  bool occluded = false;         ///< hidden, at its predicted position (counted all the same)
 };
 
 struct LiveCounts {

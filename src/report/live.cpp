@@ -56,7 +56,7 @@ struct LiveZoneCounts::Impl {
     people.clear();
     velocities.clear();
     for (const auto& tr : tracked) {
-      people.push_back({tr.id, tr.x_m, tr.y_m});
+      people.push_back({tr.id, tr.x_m, tr.y_m, tr.occluded});
       analytics::TrackSample s;
       s.t_s = t_s;
       s.x_m = tr.x_m;

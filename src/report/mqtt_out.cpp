@@ -61,7 +61,8 @@ void MqttReport::update(int64_t utime, const std::vector<analytics::LivePerson>&
                       {"x", num(people[i].x_m)},
                       {"y", num(people[i].y_m)},
                       {"vx", num(i < v.size() ? v[i].first : 0.0)},
-                      {"vy", num(i < v.size() ? v[i].second : 0.0)}});
+                      {"vy", num(i < v.size() ? v[i].second : 0.0)},
+                      {"state", people[i].occluded ? "occluded" : "confirmed"}});
   }
   nlohmann::json t{{"seq", seq_["tracks"]++}, {"run", run_},     {"site", site_.name},
                    {"utime", utime},          {"people", c.people_total}, {"tracks", std::move(tracks)}};

@@ -34,7 +34,8 @@ laflector_lcm::tracks_t tracksMessage(int k) {
   for (int id : {1, 2}) {
     laflector_lcm::track_t t{};
     t.id = id;
-    t.state = laflector_lcm::track_t::STATE_CONFIRMED;
+    // Track 2 is hidden behind furniture from update 50 on: still a person, said so.
+    t.state = id == 2 && k >= 50 ? laflector_lcm::track_t::STATE_OCCLUDED : laflector_lcm::track_t::STATE_CONFIRMED;
     t.x = id == 1 ? 0.5 + 0.01 * k : 3.0;  // track 1 walks into the zone x > 1
     t.y = id == 1 ? 1.0 : 2.0;
     t.vx = id == 1 ? 0.15 : 0.0;
@@ -122,6 +123,8 @@ TEST(MqttOutTest, EveryUpdateArrivesOnceAcrossABrokerRestart) {
     EXPECT_EQ(j["tracks"][0]["id"].get<int64_t>(), 1);
     EXPECT_NEAR(j["tracks"][0]["x"].get<double>(), 0.5 + 0.01 * seq, 1e-9);
     EXPECT_NEAR(j["tracks"][0]["vx"].get<double>(), 0.15, 1e-9);
+    EXPECT_EQ(j["tracks"][0]["state"].get<std::string>(), "confirmed");
+    EXPECT_EQ(j["tracks"][1]["state"].get<std::string>(), seq >= 50 ? "occluded" : "confirmed") << seq;
   }
   for (const auto& [seq, j] : zones) {
     const int in_east = (0.5 + 0.01 * seq > 1.005) + 1;  // track 2 always inside
