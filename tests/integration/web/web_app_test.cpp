@@ -18,10 +18,14 @@
 #include "laflector_lcm/tracks_t.hpp"
 #include "testing/process.h"
 #include "testing/test_util.h"
+#include "testing/tracks_messages.h"
 #include "testing/web_client.h"
 
 namespace laflector {
 namespace {
+
+using testing::trackMsg;
+using testing::tracksMsg;
 
 using nlohmann::json;
 using laflector_lcm::track_t;
@@ -44,18 +48,6 @@ lines:
     b: [5, 1]
 )";
 
-track_t track(int64_t id, double x, double y, double vx, double vy, int8_t state = track_t::STATE_CONFIRMED) {
-  track_t t{};
-  t.id = id;
-  t.state = state;
-  t.x = x;
-  t.y = y;
-  t.vx = vx;
-  t.vy = vy;
-  t.nsensors = 0;
-  return t;
-}
-
 /// Frame k of the scene (k = 0..n-1, 15 Hz): person 10 walks from x = 7.02 in
 /// through the door to the till at 1.5 m/s; person 20 stands in the till;
 /// person 30 is tentative (not shown).
@@ -64,8 +56,8 @@ laflector_lcm::tracks_t sceneFrame(int k) {
   m.utime = 1700000000000000 + static_cast<int64_t>(k) * 66667;
   m.update_seq = k;
   const double x = 7.02 - 0.1 * k;  // 0.1 m a frame
-  m.tracks = {track(10, x, 0.5, -1.5, 0.0), track(20, 1.25, 1.75, 0.0, 0.0, track_t::STATE_OCCLUDED),
-              track(30, 3.0, 3.0, 0.0, 0.0, track_t::STATE_TENTATIVE)};
+  m.tracks = {trackMsg(10, x, 0.5, -1.5, 0.0), trackMsg(20, 1.25, 1.75, 0.0, 0.0, track_t::STATE_OCCLUDED),
+              trackMsg(30, 3.0, 3.0, 0.0, 0.0, track_t::STATE_TENTATIVE)};
   m.ntracks = static_cast<int32_t>(m.tracks.size());
   return m;
 }

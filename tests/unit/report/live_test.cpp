@@ -13,10 +13,14 @@
 #include "laflector_lcm/tracks_t.hpp"
 #include "laflector_lcm/zone_counts_t.hpp"
 #include "testing/test_util.h"
+#include "testing/tracks_messages.h"
 #include "influx/influx_server.h"
 
 namespace laflector::report {
 namespace {
+
+using testing::trackMsg;
+using testing::tracksMsg;
 
 const char* kSite = R"(name: office
 sensors:
@@ -29,25 +33,6 @@ lines:
     a: [5, -1]
     b: [5, 1]
 )";
-
-laflector_lcm::track_t track(int64_t id, double x, double y, int8_t state = laflector_lcm::track_t::STATE_CONFIRMED) {
-  laflector_lcm::track_t t{};
-  t.id = id;
-  t.state = state;
-  t.x = x;
-  t.y = y;
-  t.nsensors = 0;
-  return t;
-}
-
-laflector_lcm::tracks_t frame(int64_t utime, std::vector<laflector_lcm::track_t> tracks) {
-  laflector_lcm::tracks_t m{};
-  m.utime = utime;
-  m.update_seq = utime;
-  m.ntracks = static_cast<int32_t>(tracks.size());
-  m.tracks = std::move(tracks);
-  return m;
-}
 
 struct CountsSink {
   std::vector<laflector_lcm::zone_counts_t> got;
@@ -62,10 +47,13 @@ std::vector<laflector_lcm::tracks_t> scenario() {
   std::vector<laflector_lcm::tracks_t> frames;
   for (int k = 0; k <= 50; ++k) {
     const double a = k / 50.0;
-    frames.push_back(frame(1000000 + k * 100000,
-                           {track(1, 6.0 - 5.0 * a, 0.5 * a), track(2, 1, 1, laflector_lcm::track_t::STATE_TENTATIVE),
-                            track(3, 0.5, 0.5, laflector_lcm::track_t::STATE_OCCLUDED),
-                            track(4, 0.7, 0.7, laflector_lcm::track_t::STATE_COASTING)}));
+    using laflector_lcm::track_t;
+    const int64_t utime = 1000000 + k * 100000;
+    frames.push_back(tracksMsg(utime, utime,
+                                        {trackMsg(1, 6.0 - 5.0 * a, 0.5 * a),
+                                         trackMsg(2, 1, 1, 0, 0, track_t::STATE_TENTATIVE),
+                                         trackMsg(3, 0.5, 0.5, 0, 0, track_t::STATE_OCCLUDED),
+                                         trackMsg(4, 0.7, 0.7, 0, 0, track_t::STATE_COASTING)}));
   }
   return frames;
 }
@@ -109,7 +97,7 @@ TEST(LiveZoneCountsTest, BadMessageIsCountedNotFatal) {
   lcm::LCM lcm("memq://");
   const auto site = site::parseSite(kSite, "office.yaml");
   LiveZoneCounts live(lcm, site);
-  auto f = frame(5, {track(1, std::nan(""), 0)});
+  auto f = tracksMsg(5, 5, {trackMsg(1, std::nan(""), 0)});
   lcm.publish("TRACKS", &f);
   lcm.handleTimeout(100);
   EXPECT_EQ(live.skips().count("non-finite track position"), 1);

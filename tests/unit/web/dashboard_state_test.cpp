@@ -14,9 +14,13 @@
 #include "laflector_lcm/tracks_t.hpp"
 #include "mapping/static_map.h"
 #include "testing/test_util.h"
+#include "testing/tracks_messages.h"
 
 namespace laflector::web {
 namespace {
+
+using testing::trackMsg;
+using testing::tracksMsg;
 
 using nlohmann::json;
 using laflector_lcm::track_t;
@@ -35,27 +39,6 @@ lines:
     b: [5, 1]
 )";
 
-track_t track(int64_t id, double x, double y, double vx, double vy, int8_t state = track_t::STATE_CONFIRMED) {
-  track_t t{};
-  t.id = id;
-  t.state = state;
-  t.x = x;
-  t.y = y;
-  t.vx = vx;
-  t.vy = vy;
-  t.nsensors = 0;
-  return t;
-}
-
-laflector_lcm::tracks_t frame(int64_t utime, int64_t seq, std::vector<track_t> tracks) {
-  laflector_lcm::tracks_t m{};
-  m.utime = utime;
-  m.update_seq = seq;
-  m.ntracks = static_cast<int32_t>(tracks.size());
-  m.tracks = std::move(tracks);
-  return m;
-}
-
 laflector_lcm::sensor_status_t status(const std::string& sensor, int8_t state) {
   laflector_lcm::sensor_status_t s{};
   s.sensor = sensor;
@@ -71,9 +54,9 @@ TEST(DashboardStateTest, StateObjectHasTheExactPeopleZonesAndLines) {
   DashboardState st(site);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // 1 in the desk, 2 tentative (not a person), 3 occluded (hidden) right of the door, its velocity unknown.
-  ASSERT_TRUE(st.onTracks(frame(1000000, 7,
-                                {track(1, 1.5, 0.5, 0.25, -0.5), track(2, 1.0, 1.0, 0, 0, track_t::STATE_TENTATIVE),
-                                 track(3, 6.0, 0.25, nan, 1.0, track_t::STATE_OCCLUDED)}),
+  ASSERT_TRUE(st.onTracks(tracksMsg(1000000, 7,
+                                {trackMsg(1, 1.5, 0.5, 0.25, -0.5), trackMsg(2, 1.0, 1.0, 0, 0, track_t::STATE_TENTATIVE),
+                                 trackMsg(3, 6.0, 0.25, nan, 1.0, track_t::STATE_OCCLUDED)}),
                           42));
   json j = st.state(100);
   EXPECT_EQ(j["utime"], 1000000);
@@ -88,7 +71,7 @@ TEST(DashboardStateTest, StateObjectHasTheExactPeopleZonesAndLines) {
   EXPECT_EQ(j["skipped"], 0);
 
   // 3 walks through the door from its right to its left: an entry; 1 stays.
-  ASSERT_TRUE(st.onTracks(frame(1100000, 8, {track(1, 1.5, 0.5, 0, 0), track(3, 4.0, 0.25, -20, 0)}), 43));
+  ASSERT_TRUE(st.onTracks(tracksMsg(1100000, 8, {trackMsg(1, 1.5, 0.5, 0, 0), trackMsg(3, 4.0, 0.25, -20, 0)}), 43));
   j = st.state(100);
   EXPECT_EQ(j["people"], 2);
   EXPECT_EQ(j["zones"]["desk"], 1);
@@ -96,9 +79,9 @@ TEST(DashboardStateTest, StateObjectHasTheExactPeopleZonesAndLines) {
   EXPECT_NEAR(j["dwell"]["desk"]["now_mean_s"].get<double>(), 0.1, 1e-9);
   EXPECT_EQ(j["dwell"]["desk"]["visits"], 0);
   // 1 leaves; its visit ends once it has been away longer than the grace (1 s).
-  ASSERT_TRUE(st.onTracks(frame(1500000, 9, {track(3, 3.5, 0.25, 0, 0)}), 44));
+  ASSERT_TRUE(st.onTracks(tracksMsg(1500000, 9, {trackMsg(3, 3.5, 0.25, 0, 0)}), 44));
   EXPECT_EQ(st.state(100)["dwell"]["desk"]["visits"], 0);
-  ASSERT_TRUE(st.onTracks(frame(2200000, 10, {track(3, 3.0, 0.25, 0, 0)}), 45));
+  ASSERT_TRUE(st.onTracks(tracksMsg(2200000, 10, {trackMsg(3, 3.0, 0.25, 0, 0)}), 45));
   j = st.state(100);
   EXPECT_EQ(j["zones"]["desk"], 0);
   EXPECT_EQ(j["dwell"]["desk"]["visits"], 1);
@@ -112,12 +95,12 @@ TEST(DashboardStateTest, BadRepeatedAndOutOfOrderMessagesAreCountedAndSkipped) {
   DashboardOptions o;
   o.restart_after_backstep_s = 3.0;
   DashboardState st(site, o);
-  ASSERT_TRUE(st.onTracks(frame(5000000, 1, {track(1, 6.0, 0.0, 0, 0)}), 1));
-  auto bad = frame(5100000, 2, {track(1, 4.0, 0.0, 0, 0)});
+  ASSERT_TRUE(st.onTracks(tracksMsg(5000000, 1, {trackMsg(1, 6.0, 0.0, 0, 0)}), 1));
+  auto bad = tracksMsg(5100000, 2, {trackMsg(1, 4.0, 0.0, 0, 0)});
   bad.ntracks = 3;  // does not match the array
   EXPECT_FALSE(st.onTracks(bad, 2));
-  EXPECT_FALSE(st.onTracks(frame(5000000, 1, {track(1, 4.0, 0.0, 0, 0)}), 3));  // repeated
-  EXPECT_FALSE(st.onTracks(frame(4500000, 3, {track(1, 4.0, 0.0, 0, 0)}), 4));  // 0.5 s back: out of order
+  EXPECT_FALSE(st.onTracks(tracksMsg(5000000, 1, {trackMsg(1, 4.0, 0.0, 0, 0)}), 3));  // repeated
+  EXPECT_FALSE(st.onTracks(tracksMsg(4500000, 3, {trackMsg(1, 4.0, 0.0, 0, 0)}), 4));  // 0.5 s back: out of order
   EXPECT_EQ(st.skips().count("bad tracks_t"), 1);
   EXPECT_EQ(st.skips().count("repeated TRACKS"), 1);
   EXPECT_EQ(st.skips().count("out-of-order TRACKS"), 1);
@@ -127,13 +110,13 @@ TEST(DashboardStateTest, BadRepeatedAndOutOfOrderMessagesAreCountedAndSkipped) {
   EXPECT_EQ(j["skipped"], 3);
   // A non-finite position: that track is left out (counted), the others shown.
   const double inf = std::numeric_limits<double>::infinity();
-  ASSERT_TRUE(st.onTracks(frame(5200000, 4, {track(1, 4.0, 0.0, 0, 0), track(2, inf, 1.0, 0, 0)}), 5));
+  ASSERT_TRUE(st.onTracks(tracksMsg(5200000, 4, {trackMsg(1, 4.0, 0.0, 0, 0), trackMsg(2, inf, 1.0, 0, 0)}), 5));
   j = st.state(0);
   EXPECT_EQ(j["people"], 1);
   EXPECT_EQ(j["lines"]["door"]["entries"], 1);
   EXPECT_EQ(st.skips().count("non-finite track position"), 1);
   // 4.2 s back (more than 3 s): a new run (a replay started again); the counts start afresh.
-  ASSERT_TRUE(st.onTracks(frame(1000000, 1, {track(9, 1.0, 1.0, 0, 0)}), 6));
+  ASSERT_TRUE(st.onTracks(tracksMsg(1000000, 1, {trackMsg(9, 1.0, 1.0, 0, 0)}), 6));
   j = st.state(0);
   EXPECT_EQ(st.restarts(), 1);
   EXPECT_EQ(j["lines"]["door"]["entries"], 0);
@@ -167,13 +150,13 @@ TEST(DashboardStateTest, HistoryKeepsTheMostPeoplePerStep) {
   DashboardState st(site, o);
   ASSERT_TRUE(st.takeHistoryChanged());  // the empty chart
   EXPECT_FALSE(st.takeHistoryChanged());
-  st.onTracks(frame(1000000, 1, {track(1, 1, 1, 0, 0), track(2, 1, 1, 0, 0)}), 0);
-  st.onTracks(frame(2000000, 2, {track(1, 1, 1, 0, 0)}), 0);
+  st.onTracks(tracksMsg(1000000, 1, {trackMsg(1, 1, 1, 0, 0), trackMsg(2, 1, 1, 0, 0)}), 0);
+  st.onTracks(tracksMsg(2000000, 2, {trackMsg(1, 1, 1, 0, 0)}), 0);
   EXPECT_TRUE(st.takeHistoryChanged());
-  st.onTracks(frame(3000000, 3, {track(1, 1, 1, 0, 0)}), 0);
+  st.onTracks(tracksMsg(3000000, 3, {trackMsg(1, 1, 1, 0, 0)}), 0);
   EXPECT_FALSE(st.takeHistoryChanged());  // fewer than the step's most
-  st.onTracks(frame(12000000, 4, {}), 0);
-  st.onTracks(frame(45000000, 5, {track(1, 1, 1, 0, 0)}), 0);
+  st.onTracks(tracksMsg(12000000, 4, {}), 0);
+  st.onTracks(tracksMsg(45000000, 5, {trackMsg(1, 1, 1, 0, 0)}), 0);
   EXPECT_TRUE(st.takeHistoryChanged());
   // Buckets 0 and 10 fell out of the 30 s window ending at bucket 40.
   EXPECT_EQ(st.history(), json::parse(R"({"step_s":10.0,"t":[40.0],"people":[1]})"));
