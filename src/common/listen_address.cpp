@@ -51,6 +51,11 @@ void requireTokenOffLoopback(const ListenAddress& a, const std::string& token, c
     throw ConfigError(what + " " + a.text() +
                       " is reachable from the network: give an access token (8 or more of [A-Za-z0-9._~-]), "
                       "or listen on 127.0.0.1");
+  checkAccessToken(token, what);
+}
+
+void checkAccessToken(const std::string& token, const std::string& what) {
+  if (token.empty()) return;
   if (token.size() < 8) throw ConfigError(what + ": the access token must have 8 characters or more");
   for (unsigned char c : token)
     if (!std::isalnum(c) && c != '.' && c != '_' && c != '~' && c != '-')

@@ -20,6 +20,10 @@ ListenAddress parseListenAddress(const std::string& text, const std::string& wha
 /// 127.0.0.0/8, ::1 and "localhost".
 bool isLoopbackHost(const std::string& host);
 
+/// ConfigError naming `what` when a non-empty `token` is not 8 or more of
+/// [A-Za-z0-9._~-] (characters a URL carries without escaping).
+void checkAccessToken(const std::string& token, const std::string& what);
+
 /// ConfigError when `address` is not loopback and `token` is empty, or when a
 /// token is not 8 or more of [A-Za-z0-9._~-] (laflector-web's rule): a
 /// dashboard reachable from the network needs a token; `what` names the flag.

@@ -20,6 +20,7 @@
 #include <boost/beast/websocket.hpp>
 
 #include "common/error.h"
+#include "common/listen_address.h"
 
 namespace laflector::web {
 namespace {
@@ -34,12 +35,6 @@ using Response = http::response<http::string_body>;
 using Frame = std::shared_ptr<const std::string>;
 
 std::string_view sv(beast::string_view s) { return {s.data(), s.size()}; }
-
-bool tokenCharsOk(const std::string& t) {
-  return std::all_of(t.begin(), t.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '.' || c == '_' || c == '~' || c == '-';
-  });
-}
 
 /// Equal strings, in time independent of where they differ.
 bool sameSecret(const std::string& a, const std::string& b) {
@@ -118,31 +113,17 @@ bool flatAssetName(const std::string& name) {
 }  // namespace
 
 ListenAddress parseListen(const std::string& listen) {
-  const auto bad = [&](const std::string& why) {
-    return ConfigError("--listen '" + listen + "': " + why + " (expected HOST:PORT, e.g. 127.0.0.1:8080)");
-  };
-  const auto colon = listen.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == listen.size()) throw bad("no port");
-  std::string host = listen.substr(0, colon);
-  const std::string port = listen.substr(colon + 1);
-  if (port.size() > 5 || !std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c); }))
-    throw bad("the port is not a number");
-  const long p = std::stol(port);
-  if (p > 65535) throw bad("the port is above 65535");
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
-  if (host == "localhost") host = "127.0.0.1";
+  const laflector::ListenAddress parsed = laflector::parseListenAddress(listen, "--listen");
+  const std::string host = parsed.host == "localhost" ? "127.0.0.1" : parsed.host;
   beast::error_code ec;
   const auto addr = asio::ip::make_address(host, ec);
-  if (ec) throw bad("'" + host + "' is not an IP address");
-  return {addr.to_string(), static_cast<uint16_t>(p), addr.is_loopback()};
+  if (ec) throw ConfigError("--listen '" + listen + "': '" + host + "' is not an IP address (expected HOST:PORT, e.g. 127.0.0.1:8080)");
+  return {addr.to_string(), static_cast<uint16_t>(parsed.port), addr.is_loopback()};
 }
 
 void checkSecurity(const WebServerOptions& o) {
   const ListenAddress a = parseListen(o.listen);
-  if (!o.token.empty()) {
-    if (o.token.size() < 8) throw ConfigError("--token: use at least 8 characters");
-    if (!tokenCharsOk(o.token)) throw ConfigError("--token: use only letters, digits and . _ ~ -");
-  }
+  checkAccessToken(o.token, "--token");
   if (!a.loopback && o.token.empty())
     throw ConfigError("--listen " + o.listen +
                       " is reachable from other machines: give --token TOKEN too (clients then open "

@@ -35,8 +35,10 @@ struct ListenAddress {
   uint16_t port = 0;
   bool loopback = false;
 };
-/// Parses HOST:PORT ("127.0.0.1:8080", "[::1]:0", "localhost:80",
-/// "0.0.0.0:8080"); ConfigError naming the value otherwise.
+/// Parses HOST:PORT by LaFlector's one listen rule (common/listen_address.h:
+/// "127.0.0.1:8080", "[::1]:0", "localhost:80", "0.0.0.0:8080", ":8080" and
+/// "8080" on 127.0.0.1), then requires an IP literal or localhost;
+/// ConfigError naming the value otherwise.
 ListenAddress parseListen(const std::string& listen);
 /// Throws ConfigError when the options are not allowed (a non-loopback listen
 /// without a token, a token with characters that need escaping or too short).

@@ -200,7 +200,7 @@ TEST(WebAppTest, NonLocalListenWithoutTokenIsRefused) {
   EXPECT_EQ(r.output.find("serving"), std::string::npos) << r.output;
   r = testing::runCommand(app + "--listen 0.0.0.0:0 --token abc --duration 5", 30);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("at least 8 characters"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("8 characters or more"), std::string::npos) << r.output;
   r = testing::runCommand(app + "--listen somewhere:80 --duration 5", 30);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("not an IP address"), std::string::npos) << r.output;

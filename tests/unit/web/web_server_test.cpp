@@ -160,7 +160,11 @@ TEST(WebServerTest, ListenAddressesAndTokensAreChecked) {
   EXPECT_TRUE(parseListen("localhost:80").loopback);
   EXPECT_EQ(parseListen("localhost:80").host, "127.0.0.1");
   EXPECT_FALSE(parseListen("192.168.1.5:80").loopback);
-  for (const char* bad : {"8080", "127.0.0.1", "127.0.0.1:", "host:abc", "127.0.0.1:70000", "example.com:80", ":80"})
+  // The listen rule every LaFlector server shares (common/listen_address.h): a bare port is loopback.
+  EXPECT_EQ(parseListen("8080").host, "127.0.0.1");
+  EXPECT_EQ(parseListen(":80").port, 80);
+  EXPECT_TRUE(parseListen(":80").loopback);
+  for (const char* bad : {"127.0.0.1", "127.0.0.1:", "host:abc", "127.0.0.1:70000", "example.com:80", "::1:80", "[::1]"})
     EXPECT_THROW(parseListen(bad), ConfigError) << bad;
   // A port that is taken: a clear error.
   WebServerOptions a;
