@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <vector>
 
 namespace laflector::testing {
 namespace fs = std::filesystem;
@@ -27,12 +29,38 @@ std::string dataFile(const std::string& relative) {
 std::string sourceDir() { return LAFLECTOR_SOURCE_DIR; }
 std::string binDir() { return LAFLECTOR_BINARY_DIR "/bin"; }
 
+namespace {
+/// The folders makeTempDir() made, removed when the test process ends unless
+/// LAFLECTOR_KEEP_TEST_DIRS is set (to look at a failing test's files).
+class TempDirs {
+ public:
+  void add(const fs::path& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(p);
+  }
+  ~TempDirs() {
+    const char* keep = std::getenv("LAFLECTOR_KEEP_TEST_DIRS");
+    if (keep && *keep) return;
+    std::error_code ec;
+    for (const auto& d : dirs_) fs::remove_all(d, ec);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<fs::path> dirs_;
+};
+}  // namespace
+
 std::string makeTempDir(const std::string& prefix) {
+  static TempDirs made;
   static std::atomic<int> counter{0};
   const fs::path base = fs::temp_directory_path();
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const fs::path p = base / (prefix + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
-    if (fs::create_directory(p)) return p.string();
+    if (fs::create_directory(p)) {
+      made.add(p);
+      return p.string();
+    }
   }
   throw std::runtime_error("cannot create a temporary folder");
 }

@@ -14,7 +14,8 @@ std::string dataFile(const std::string& relative);
 std::string sourceDir();
 /// build/bin, where every app lands.
 std::string binDir();
-/// A fresh, empty temporary folder, removed by the OS's tmp cleanup.
+/// A fresh, empty temporary folder, removed with everything in it when the test
+/// process ends (set LAFLECTOR_KEEP_TEST_DIRS=1 to keep it).
 std::string makeTempDir(const std::string& prefix = "laflector_test");
 
 struct CommandResult {
