@@ -3,7 +3,8 @@
 // exactly what the build tree's apps give, they read the shipped data under
 // PREFIX/share/laflector (a model removed there is an error naming that
 // path, never a silent fall-back to the source tree), and the systemd units
-// point at PREFIX/bin and pass systemd-analyze verify.
+// point at PREFIX/bin and pass systemd-analyze verify. The .deb holds the same
+// and declares the libraries it needs.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -166,6 +167,66 @@ TEST(InstallTest, InstalledWebServerServesTheShippedPageFromAnotherDirectory) {
   fs::rename(p + "/share/laflector/web.away", p + "/share/laflector/web");
   EXPECT_NE(rc, 0) << missing->output();
   EXPECT_NE(missing->output().find(p + "/share/laflector/web"), std::string::npos) << missing->output();
+}
+
+// The .deb that `cpack -G DEB` makes: it declares the libraries the apps link
+// (dpkg-shlibdeps), holds every built app under /usr/bin with its data under
+// /usr/share/laflector, carries the maintainer scripts, and its unpacked
+// tracker gives the build tree's tracks on a recording.
+TEST(InstallTest, DebianPackageDeclaresItsLibrariesAndItsUnpackedTrackerMatchesTheBuild) {
+  if (testing::runCommand("command -v dpkg-deb && command -v dpkg-shlibdeps && command -v cpack").exit_code != 0)
+    GTEST_SKIP() << "no dpkg-deb, dpkg-shlibdeps or cpack";
+  const std::string out = testing::makeTempDir("install_deb");
+  const auto made =
+      testing::runCommand("cpack --config " + buildDir() + "/CPackConfig.cmake -G DEB -B " + out + " 2>&1", 600);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::string deb;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".deb") deb = e.path().string();
+  ASSERT_FALSE(deb.empty()) << made.output;
+
+  const auto depends = testing::runCommand("dpkg-deb -f " + deb + " Depends");
+  ASSERT_EQ(depends.exit_code, 0) << depends.output;
+  for (const char* lib : {"fonts-dejavu-core", "liblcm1", "libmrpt-maps2.5", "libmrpt-hwdrivers2.5", "libopencv-core406",
+                          "libyaml-cpp0.7", "libmosquitto1", "libcurl4"})
+    EXPECT_NE(depends.output.find(lib), std::string::npos) << lib << " not in Depends: " << depends.output;
+  const auto info = testing::runCommand("dpkg-deb -I " + deb);
+  EXPECT_NE(info.output.find("postinst"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("postrm"), std::string::npos) << info.output;
+
+  const auto contents = testing::runCommand("dpkg-deb -c " + deb);
+  ASSERT_EQ(contents.exit_code, 0) << contents.output;
+  int apps = 0;
+  for (const auto& e : fs::directory_iterator(testing::binDir())) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("laflector-", 0) != 0) continue;
+    ++apps;
+    EXPECT_NE(contents.output.find("./usr/bin/" + name + "\n"), std::string::npos) << name << " is not in the package";
+  }
+  EXPECT_GE(apps, 14);
+  for (const char* f : {"models/trees_legs.yml.gz", "drivers/sim.ini", "tracker_default.yaml", "sim_lab/world.yaml"})
+    EXPECT_NE(contents.output.find("./usr/share/laflector/" + std::string(f)), std::string::npos) << f;
+  EXPECT_NE(contents.output.find("laflector-tracker.service"), std::string::npos);
+  EXPECT_EQ(contents.output.find(testing::sourceDir()), std::string::npos) << "a build path in the package";
+
+  // Unpacked anywhere, its tracker reads its own share/laflector and tracks as the build does.
+  LAFLECTOR_REQUIRE_DATA(bag, "ros2/counting_example2");
+  const std::string root = out + "/root";
+  ASSERT_EQ(testing::runCommand("dpkg-deb -x " + deb + " " + root).exit_code, 0);
+  std::ofstream(out + "/site.yaml") << kSite;
+  std::ofstream(out + "/trees.yaml") << "detector: trees\n";
+  auto track = [&](const std::string& bin, const std::string& csv) {
+    return testing::runCommand("cd " + out + " && " + bin + "/laflector-tracker --site site.yaml --input " + bag +
+                                   " --detector-options trees.yaml --tracks-csv " + csv + " --quiet 2>&1",
+                               300);
+  };
+  const auto built = track(testing::binDir(), "built.csv");
+  ASSERT_EQ(built.exit_code, 0) << built.output;
+  const auto unpacked = track(root + "/usr/bin", "unpacked.csv");
+  ASSERT_EQ(unpacked.exit_code, 0) << unpacked.output;
+  const std::string csv = testing::readFile(out + "/unpacked.csv");
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 100);
+  EXPECT_EQ(csv, testing::readFile(out + "/built.csv"));
 }
 
 }  // namespace
