@@ -54,6 +54,27 @@ struct Track {
   }
 };
 
+/// Track indices sorted by x: the tracks within d of x in x, without looking
+/// at every track (the pairwise rules are local; all pairs cost O(n^2) per
+/// update with 200 people).
+class ByX {
+ public:
+  void clear() { v_.clear(); }
+  void add(double x, int index) { v_.emplace_back(x, index); }
+  void sort() { std::sort(v_.begin(), v_.end()); }
+  /// fn(index) for every entry with |x_entry - x| < d (and a few at exactly
+  /// d or within rounding of it: callers test the distance exactly).
+  template <class Fn>
+  void forEachNear(double x, double d, Fn&& fn) const {
+    const double lo = x - d - 1e-9, hi = x + d + 1e-9;
+    auto it = std::lower_bound(v_.begin(), v_.end(), std::make_pair(lo, std::numeric_limits<int>::min()));
+    for (; it != v_.end() && it->first <= hi; ++it) fn(it->second);
+  }
+
+ private:
+  std::vector<std::pair<double, int>> v_;
+};
+
 }  // namespace
 
 struct Tracker::Impl {
@@ -68,6 +89,9 @@ struct Tracker::Impl {
   int64_t now_ns = 0;
   bool started = false;
   int64_t next_id = 1;
+  // Buffers reused by every update (no allocation per batch).
+  std::vector<Vector4d> predicted, means;
+  ByX established_by_x, live_by_x;
 
   TrackView view(const Track& t) const {
     TrackView v;
@@ -159,22 +183,27 @@ struct Tracker::Impl {
   /// Track `i` is in a close pass with another established track and
   /// detection z lies within pass_distance_m of that other track: z could be
   /// either person or both merged (AssociationOptions::pass_distance_m).
-  bool ambiguousInPass(int i, const Eigen::Vector2d& z, const std::vector<Vector4d>& predicted) const {
+  /// `established_by_x`: the established tracks by predicted x (only those
+  /// within pass_distance_m in x are looked at, not every track per hit).
+  bool ambiguousInPass(int i, const Eigen::Vector2d& z, const std::vector<Vector4d>& predicted,
+                       const ByX& established_by_x) const {
     const auto& A = opt.association;
     if (A.pass_distance_m <= 0.0 || !tracks[i].established()) return false;
     const Vector4d& xi = predicted[i];
-    for (std::size_t k = 0; k < tracks.size(); ++k) {
-      if (static_cast<int>(k) == i || !tracks[k].established()) continue;
+    bool ambiguous = false;
+    established_by_x.forEachNear(xi(0), A.pass_distance_m, [&](int k) {
+      if (ambiguous || k == i) return;
       const Vector4d& xk = predicted[k];
-      if ((xi.head<2>() - xk.head<2>()).norm() >= A.pass_distance_m) continue;
-      if ((xi.tail<2>() - xk.tail<2>()).norm() < A.pass_min_relative_speed_mps) continue;
-      if ((z - xk.head<2>()).norm() < A.pass_distance_m) return true;
-    }
-    return false;
+      if ((xi.head<2>() - xk.head<2>()).norm() >= A.pass_distance_m) return;
+      if ((xi.tail<2>() - xk.tail<2>()).norm() < A.pass_min_relative_speed_mps) return;
+      if ((z - xk.head<2>()).norm() < A.pass_distance_m) ambiguous = true;
+    });
+    return ambiguous;
   }
 
-  /// A detection covered the track but could be someone else's: seen, not fused.
-  void applyCovered(Track& t, int sensor, int64_t stamp) {
+  /// What a detection on the track tells whether or not it is fused: the
+  /// track was seen now, by this sensor, and is no longer coasting or hidden.
+  void markSeen(Track& t, int sensor, int64_t stamp) {
     t.last_seen_ns = stamp;
     t.first_free_miss_ns = -1;
     t.hidden = false;
@@ -189,10 +218,7 @@ struct Tracker::Impl {
     t.filter->update(m.z_m, R);
     t.filter->clampSpeed(opt.motion.max_speed_mps);
     t.hits += 1;
-    t.last_seen_ns = stamp;
-    t.first_free_miss_ns = -1;
     t.held = false;
-    t.hidden = false;
     t.seen_speed_mps = t.filter->mean().tail<2>().norm();
     t.travel_m = std::max(t.travel_m, (t.filter->mean().head<2>() - t.birth_m).norm());
     t.by_shape = t.by_shape || m.by_shape;
@@ -200,11 +226,7 @@ struct Tracker::Impl {
     // (they stood there long enough to look like one).
     if (evidence && opt.lifecycle.static_support_hits > 0)
       t.static_hits = !m.by_shape && evidence->isStatic(m.z_m) ? t.static_hits + 1 : 0;
-    if (m.sensor >= 0 && m.sensor < kMaxSensors) {
-      if (static_cast<int>(t.seen_by_ns.size()) <= m.sensor) t.seen_by_ns.resize(m.sensor + 1, -1);
-      t.seen_by_ns[m.sensor] = stamp;
-    }
-    if (t.state == TrackState::kCoasting || t.state == TrackState::kOccluded) t.state = TrackState::kConfirmed;
+    markSeen(t, m.sensor, stamp);
   }
 
   /// Births from unassigned detections, never on top of a live track nor
@@ -216,7 +238,10 @@ struct Tracker::Impl {
       if (meas_used[j]) continue;
       bool near = false;
       for (const Track& t : tracks)
-        if ((t.filter->mean().head<2>() - ms[j].z_m).norm() < L.birth_exclusion_m) near = true;
+        if ((t.filter->mean().head<2>() - ms[j].z_m).norm() < L.birth_exclusion_m) {
+          near = true;
+          break;
+        }
       if (near) continue;
       Track t;
       t.id = next_id++;
@@ -313,13 +338,22 @@ struct Tracker::Impl {
           meas_used[cols[a[i]]] = 1;
         }
       }
-      std::vector<Vector4d> predicted(tracks.size());
-      for (std::size_t i = 0; i < tracks.size(); ++i) predicted[i] = tracks[i].filter->mean();
+      // The states every hit of this sensor is judged against (before any
+      // of them is fused); buffers kept across batches.
+      if (opt.association.pass_distance_m > 0.0) {
+        predicted.resize(tracks.size());
+        established_by_x.clear();
+        for (std::size_t i = 0; i < tracks.size(); ++i) {
+          predicted[i] = tracks[i].filter->mean();
+          if (tracks[i].established()) established_by_x.add(predicted[i](0), static_cast<int>(i));
+        }
+        established_by_x.sort();
+      }
       for (std::size_t i = 0; i < tracks.size(); ++i)
         if (track_to_meas[i] >= 0) {
           const Measurement& m = ms[track_to_meas[i]];
-          if (ambiguousInPass(static_cast<int>(i), m.z_m, predicted)) {
-            applyCovered(tracks[i], m.sensor, t_ns);
+          if (ambiguousInPass(static_cast<int>(i), m.z_m, predicted, established_by_x)) {
+            markSeen(tracks[i], m.sensor, t_ns);  // seen, not fused: it could be someone else's
             ++stats.pass_holds;
           } else {
             applyHit(tracks[i], m, Rs[track_to_meas[i]], t_ns);
@@ -408,27 +442,33 @@ struct Tracker::Impl {
 
     // 6. Near-duplicates: two tracks on one person (e.g. at the boundary of
     //    two sensors) for longer than duplicate_time_s: keep the older.
-    //    Means are read once (not per pair: this loop is O(n^2) and was the
-    //    hot spot with 200 people), and the cheap |dx|, |dy| test goes first.
-    std::vector<Vector4d> means(tracks.size());
-    for (std::size_t i = 0; i < tracks.size(); ++i) means[i] = tracks[i].filter->mean();
+    //    Means are read once, and each track looks only at the tracks within
+    //    duplicate_distance_m of it in x (sorted): all pairs were the hot
+    //    spot with 200 people.
+    means.resize(tracks.size());
+    live_by_x.clear();
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      means[i] = tracks[i].filter->mean();
+      if (tracks[i].state != TrackState::kDeleted) live_by_x.add(means[i](0), static_cast<int>(i));
+    }
+    live_by_x.sort();
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       Track& a = tracks[i];
       if (a.state == TrackState::kDeleted) continue;
       bool dup = false;
       const Vector4d& xa = means[i];
-      for (std::size_t j = 0; j < tracks.size() && !dup; ++j) {
-        if (j == i) continue;
+      live_by_x.forEachNear(xa(0), L.duplicate_distance_m, [&](int j) {
+        if (dup || j == static_cast<int>(i)) return;
         const Track& b = tracks[j];
-        if (b.state == TrackState::kDeleted || b.id > a.id) continue;  // b must be older
+        if (b.state == TrackState::kDeleted || b.id > a.id) return;  // b must be older
         const Vector4d& xb = means[j];
         if (std::abs(xa(0) - xb(0)) >= L.duplicate_distance_m || std::abs(xa(1) - xb(1)) >= L.duplicate_distance_m)
-          continue;  // implies the distance test below fails
+          return;  // implies the distance test below fails
         if ((xa.head<2>() - xb.head<2>()).norm() < L.duplicate_distance_m &&
             (xa.tail<2>() - xb.tail<2>()).norm() < L.duplicate_speed_diff_mps &&
             (b.established() || !a.established()))
           dup = true;
-      }
+      });
       if (!dup) {
         a.dup_since_ns = -1;
         continue;
