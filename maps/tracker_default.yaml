@@ -44,3 +44,9 @@ lifecycle:
 smoothing:
   lag_s: 3.0                      # offline output: fixed-lag smoother (laflector-tracker --no-smooth: online)
   drop_unresolved_hidden: true    # offline: no occluded rows for a track that ended before it was seen again
+  swap_repair: true               # offline: two tracks that exchanged people in a close encounter get them back (motion before/after)
+  swap_distance_m: 0.8            # an encounter: two tracks closer than this
+  swap_max_encounter_s: 4.0       # longer together is walking together: not judged
+  swap_window_s: 1.0              # motion fitted over this long before and after
+  swap_accel_psd_m2ps3: 0.15      # how much a course may change over the encounter (CV white acceleration)
+  swap_min_evidence: 10.0         # exchange when keeping costs this much more (2 x log-likelihood ratio)

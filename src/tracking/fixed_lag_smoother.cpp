@@ -10,7 +10,14 @@
 namespace laflector::tracking {
 
 FixedLagSmoother::FixedLagSmoother(const SmoothingOptions& options, const MotionOptions& motion, Sink sink)
-    : options_(options), motion_(motion), sink_(std::move(sink)) {}
+    : options_(options), motion_(motion), sink_(std::move(sink)) {
+  if (options_.swap_repair) {
+    repair_ = std::make_unique<IdentityRepair>(options_, sink_);
+    sink_ = [r = repair_.get()](int64_t stamp_ns, int64_t seq, const std::vector<TrackView>& tracks) {
+      r->push(stamp_ns, seq, tracks);
+    };
+  }
+}
 
 void FixedLagSmoother::push(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks) {
   if (!frames_.empty() && stamp_ns < frames_.back().stamp_ns) stamp_ns = frames_.back().stamp_ns;  // never backwards
@@ -21,8 +28,8 @@ void FixedLagSmoother::push(int64_t stamp_ns, int64_t update_seq, const std::vec
 }
 
 void FixedLagSmoother::flush() {
-  if (frames_.empty()) return;
-  smoothAndRelease(frames_.back().stamp_ns + 1);
+  if (!frames_.empty()) smoothAndRelease(frames_.back().stamp_ns + 1);
+  if (repair_) repair_->flush();
 }
 
 void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {

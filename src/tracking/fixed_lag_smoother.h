@@ -19,12 +19,19 @@
 /// again (the person left, or was lost, while hidden) are left out
 /// (SmoothingOptions::drop_unresolved_hidden); a hidden stretch that ends in
 /// re-acquisition is kept and smoothed.
+///
+/// With SmoothingOptions::swap_repair the smoothed snapshots go through
+/// tracking::IdentityRepair before the sink: two tracks that exchanged
+/// people in a close encounter get their identities back (it holds another
+/// swap_max_encounter_s + 2 swap_window_s + 0.5 s).
 
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <vector>
 
+#include "tracking/identity_repair.h"
 #include "tracking/tracker.h"
 #include "tracking/tracker_options.h"
 
@@ -40,8 +47,11 @@ class FixedLagSmoother {
   void push(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks);
   /// Releases everything held (end of the input).
   void flush();
+  /// Snapshots held by the smoother (the swap repair holds its own: repair()->held()).
   std::size_t held() const { return frames_.size(); }
   std::size_t maxHeld() const { return max_held_; }
+  /// The swap repair stage (null without SmoothingOptions::swap_repair).
+  const IdentityRepair* repair() const { return repair_.get(); }
   /// Occluded rows left out (SmoothingOptions::drop_unresolved_hidden).
   int64_t droppedHidden() const { return dropped_; }
 
@@ -57,6 +67,7 @@ class FixedLagSmoother {
   SmoothingOptions options_;
   MotionOptions motion_;
   Sink sink_;
+  std::unique_ptr<IdentityRepair> repair_;
   std::deque<Frame> frames_;
   std::size_t max_held_ = 0;
   int64_t dropped_ = 0;

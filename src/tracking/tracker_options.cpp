@@ -114,8 +114,20 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
   if (auto m = root.map("smoothing")) {
     o.smoothing.lag_s = m->get("lag_s", o.smoothing.lag_s);
     o.smoothing.drop_unresolved_hidden = m->get("drop_unresolved_hidden", o.smoothing.drop_unresolved_hidden);
+    auto& sm = o.smoothing;
+    sm.swap_repair = m->get("swap_repair", sm.swap_repair);
+    sm.swap_distance_m = m->get("swap_distance_m", sm.swap_distance_m);
+    sm.swap_max_encounter_s = m->get("swap_max_encounter_s", sm.swap_max_encounter_s);
+    sm.swap_window_s = m->get("swap_window_s", sm.swap_window_s);
+    sm.swap_accel_psd_m2ps3 = m->get("swap_accel_psd_m2ps3", sm.swap_accel_psd_m2ps3);
+    sm.swap_min_evidence = m->get("swap_min_evidence", sm.swap_min_evidence);
     m->finish();
     positive(o.smoothing.lag_s, "lag_s", m->where());
+    positive(sm.swap_distance_m, "swap_distance_m", m->where());
+    positive(sm.swap_max_encounter_s, "swap_max_encounter_s", m->where());
+    positive(sm.swap_window_s, "swap_window_s", m->where());
+    positive(sm.swap_accel_psd_m2ps3, "swap_accel_psd_m2ps3", m->where());
+    nonNegative(sm.swap_min_evidence, "swap_min_evidence", m->where());
   }
   root.finish();
   return o;
@@ -170,7 +182,13 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n"
     << "smoothing:\n"
     << "  lag_s: " << o.smoothing.lag_s << "\n"
-    << "  drop_unresolved_hidden: " << (o.smoothing.drop_unresolved_hidden ? "true" : "false") << "\n";
+    << "  drop_unresolved_hidden: " << (o.smoothing.drop_unresolved_hidden ? "true" : "false") << "\n"
+    << "  swap_repair: " << (o.smoothing.swap_repair ? "true" : "false") << "\n"
+    << "  swap_distance_m: " << o.smoothing.swap_distance_m << "\n"
+    << "  swap_max_encounter_s: " << o.smoothing.swap_max_encounter_s << "\n"
+    << "  swap_window_s: " << o.smoothing.swap_window_s << "\n"
+    << "  swap_accel_psd_m2ps3: " << o.smoothing.swap_accel_psd_m2ps3 << "\n"
+    << "  swap_min_evidence: " << o.smoothing.swap_min_evidence << "\n";
   return s.str();
 }
 

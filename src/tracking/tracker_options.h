@@ -132,6 +132,19 @@ struct SmoothingOptions {
   /// Leave out the occluded rows of a track that ended before it was seen
   /// again (live cannot know; a recording can).
   bool drop_unresolved_hidden = true;
+  /// Swap repair after the smoother (tracking/identity_repair.h): two tracks
+  /// that exchanged people in a close encounter get their identities back
+  /// when the motion before and after says so.
+  bool swap_repair = true;
+  double swap_distance_m = 0.8;         ///< an encounter: two published tracks closer than this [m]
+  double swap_max_encounter_s = 4.0;    ///< longer together is walking together: not judged [s]
+  double swap_window_s = 1.0;           ///< motion fitted over this long before and after [s]
+  /// How much a course may change over the encounter (constant-velocity
+  /// model, white acceleration PSD) [m^2/s^3].
+  double swap_accel_psd_m2ps3 = 0.15;
+  /// Exchange when keeping costs this much more than exchanging (twice the
+  /// log-likelihood ratio of the two pairings; 10: e^5 ~ 150 : 1).
+  double swap_min_evidence = 10.0;
 };
 
 struct TrackerOptions {

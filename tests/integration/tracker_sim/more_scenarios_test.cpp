@@ -33,16 +33,18 @@ TEST(MoreScenarios, CrowdMotaAtLeast90) {
 // Issue 13: crowd, 5 runs. Before the close-pass rule, the occluded rows and
 // the smoother: MOTA 0.969-0.982, IDF1 0.651-0.772 (22-52 switches, nearly
 // all two tracks swapping where the simulated people pass through each
-// other's outline); now MOTA 0.972-0.987, IDF1 0.780-0.863. Asserted at what
-// is reached; the issue's target (IDF1 >= 0.90, any seed) is not yet.
+// other's outline); then MOTA 0.972-0.987, IDF1 0.780-0.863; with the
+// offline swap repair (tracking/identity_repair.h) IDF1 0.788, 0.843, 0.930,
+// 0.818, 0.822 (12-21 switches). Asserted at what is reached; the issue's
+// target (IDF1 >= 0.90, any seed) is not yet.
 TEST(MoreScenarios, CrowdFiveRuns) {
   for (int run = 1; run <= 5; ++run) {
     const ScenarioScore s = scoreScenario("crowd", run);
     print("crowd run " + std::to_string(run), s);
     EXPECT_GE(s.report.mot.mota, 0.97) << "run " << run;
-    EXPECT_GE(s.report.identity.idf1, 0.77) << "run " << run;
+    EXPECT_GE(s.report.identity.idf1, 0.78) << "run " << run;
   }
-  // A seed no other test uses: MOTA 0.969, IDF1 0.706.
+  // A seed no other test uses: MOTA 0.969, IDF1 0.706 (with the swap repair 0.710).
   const ScenarioScore s = scoreScenario("crowd", 1, 0.0, "", false, true, 77);
   print("crowd run 1 seed 77", s);
   EXPECT_GE(s.report.mot.mota, 0.96);

@@ -108,7 +108,11 @@ TEST(FixedLagSmootherTest, HoldsAtMostTwiceTheLagWhateverTheLength) {
     sm.push(static_cast<int64_t>(k) * 10 * kMs, k, {v});
   }
   EXPECT_LE(sm.maxHeld(), 101u);
-  EXPECT_GE(released, 5000 - 101);
+  // The swap repair after it (on by default) holds swap_max_encounter_s +
+  // 2 swap_window_s + 0.5 s (6.5 s: 650 updates at 100 Hz) more.
+  ASSERT_NE(sm.repair(), nullptr);
+  EXPECT_LE(sm.repair()->maxHeld(), 652u);
+  EXPECT_GE(released, 5000 - 101 - 652);
   sm.flush();
   EXPECT_EQ(released, 5000);
   EXPECT_EQ(sm.held(), 0u);

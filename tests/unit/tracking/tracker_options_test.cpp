@@ -22,6 +22,9 @@ TEST(TrackerOptionsTest, YamlRoundTrip) {
   o.association.pass_distance_m = 0.55;
   o.association.pass_min_relative_speed_mps = 0.4;
   o.smoothing.lag_s = 4.5;
+  o.smoothing.swap_repair = false;
+  o.smoothing.swap_min_evidence = 7.5;
+  o.smoothing.swap_accel_psd_m2ps3 = 0.2;
   const TrackerOptions back = parseTrackerOptions(YAML::Load(trackerOptionsToYaml(o)), "t.yaml");
   EXPECT_EQ(back.motion.model, MotionModel::kParticle);
   EXPECT_DOUBLE_EQ(back.motion.accel_psd_m2ps3, 0.7);
@@ -33,6 +36,9 @@ TEST(TrackerOptionsTest, YamlRoundTrip) {
   EXPECT_DOUBLE_EQ(back.association.pass_distance_m, 0.55);
   EXPECT_DOUBLE_EQ(back.association.pass_min_relative_speed_mps, 0.4);
   EXPECT_DOUBLE_EQ(back.smoothing.lag_s, 4.5);
+  EXPECT_FALSE(back.smoothing.swap_repair);
+  EXPECT_DOUBLE_EQ(back.smoothing.swap_min_evidence, 7.5);
+  EXPECT_DOUBLE_EQ(back.smoothing.swap_accel_psd_m2ps3, 0.2);
   EXPECT_EQ(trackerOptionsToYaml(back), trackerOptionsToYaml(o));
 }
 
@@ -58,6 +64,8 @@ TEST(TrackerOptionsTest, ShippedOptionsLoad) {
   // The shipped file spells out the built-in defaults.
   EXPECT_EQ(trackerOptionsToYaml(o), trackerOptionsToYaml(TrackerOptions{}));
   EXPECT_THROW(parseTrackerOptions(YAML::Load("smoothing:\n  lag_s: 0\n"), "o.yaml"), ConfigError);
+  EXPECT_THROW(parseTrackerOptions(YAML::Load("smoothing:\n  swap_window_s: -1\n"), "o.yaml"), ConfigError);
+  EXPECT_THROW(parseTrackerOptions(YAML::Load("smoothing:\n  swap_min_evidence: -1\n"), "o.yaml"), ConfigError);
 }
 
 }  // namespace
