@@ -95,6 +95,7 @@ std::string qualityJson(const CalibrationResult& r) {
   j["usable"] = r.usable;
   j["solver_summary"] = r.solver_summary;
   j["iterations"] = r.iterations;
+  j["people_sigma_m"] = r.people_sigma_m;
   for (std::size_t i = 0; i < r.sensors.size(); ++i) {
     const auto& q = r.quality[i];
     const auto& T = r.T_site_sensor[i];

@@ -228,6 +228,27 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
   }
   double gate = ro.visibility_gate_m;
   double pgate = ro.people_gate_m;
+  // The people's residual scale is measured, not assumed: a centroid is the
+  // visible legs' (one may hide the other), ~10 cm off the body centre, far
+  // more than the walls' points. After each round the pairs within the gate
+  // give their RMS, the scale of the next round and of the covariance (never
+  // below people_sigma_m). The Cauchy knee stays where it is in metres.
+  double psigma = ro.people_sigma_m;
+  auto peopleRms = [&](const std::vector<Pose2>& T, double gate_m, int* count) {
+    double ss = 0.0;
+    int c = 0;
+    for (const auto& l : people) {
+      if (fixed[l.i] && fixed[l.j]) continue;
+      for (const auto& p : l.pairs) {
+        const double d = (T[l.i] * p.a_i - T[l.j] * p.b_j).norm();
+        if (d > gate_m) continue;
+        ss += d * d;
+        ++c;
+      }
+    }
+    if (count) *count = c;
+    return c ? std::sqrt(ss / c) : 0.0;
+  };
   std::unique_ptr<ceres::Problem> problem;
   std::vector<int> point_terms(n, 0), people_terms(n, 0);
   for (int round = 0; round < std::max(1, ro.outer_iterations); ++round) {
@@ -263,8 +284,9 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
       if (fixed[l.i] && fixed[l.j]) continue;
       for (const auto& c : l.pairs) {
         if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > pgate) continue;
-        problem->AddResidualBlock(centroidPairCost(c.a_i, c.b_j, ro.people_sigma_m),
-                                  new ceres::CauchyLoss(ro.people_loss_scale), xy[l.i].data(), &yaw[l.i],
+        problem->AddResidualBlock(centroidPairCost(c.a_i, c.b_j, psigma),
+                                  new ceres::CauchyLoss(ro.people_loss_scale * ro.people_sigma_m / psigma),
+                                  xy[l.i].data(), &yaw[l.i],
                                   xy[l.j].data(), &yaw[l.j]);
         ++people_terms[l.i];
         ++people_terms[l.j];
@@ -293,7 +315,13 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
     }
     gate = std::max(ro.min_visibility_gate_m, gate * 0.5);
     pgate = std::max(ro.min_people_gate_m, pgate * 0.5);
+    std::vector<Pose2> solved(n);
+    for (int i = 0; i < n; ++i) solved[i] = Pose2(xy[i][0], xy[i][1], yaw[i]);
+    int cnt = 0;
+    const double rms = peopleRms(solved, pgate, &cnt);
+    if (cnt >= ro.min_people_pairs_for_sigma) psigma = std::max(ro.people_sigma_m, rms);
   }
+  res.people_sigma_m = psigma;
   for (int i = 0; i < n; ++i) res.T_site_sensor[i] = Pose2(xy[i][0], xy[i][1], yaw[i]);
 
   // Quality: residuals, overlap, covariance.
@@ -381,7 +409,7 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
         if (fixed[l.i] && fixed[l.j]) continue;
         for (const auto& c : l.pairs) {
           if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > ro.min_people_gate_m) continue;
-          lin.AddResidualBlock(centroidPairCost(c.a_i, c.b_j, ro.people_sigma_m), nullptr, xy[l.i].data(),
+          lin.AddResidualBlock(centroidPairCost(c.a_i, c.b_j, psigma), nullptr, xy[l.i].data(),
                                &yaw[l.i], xy[l.j].data(), &yaw[l.j]);
           ++lin_terms[l.i];
           ++lin_terms[l.j];

@@ -39,8 +39,12 @@ struct RefineOptions {
   double min_visibility_gate_m = 0.1;
   int outer_iterations = 4;
   int max_points_per_sensor = 1500;
-  double people_sigma_m = 0.05;    ///< scale of a centroid pair residual [m]
-  double people_loss_scale = 2.0;  ///< Cauchy scale in sigma units
+  /// Least scale of a centroid pair residual [m]: each round raises it to the
+  /// RMS of the gated pairs (measured on sim_lab: 8-10 cm, legs and
+  /// occlusion), used by the next round and the covariance.
+  double people_sigma_m = 0.05;
+  int min_people_pairs_for_sigma = 30;  ///< fewer gated pairs: keep the scale
+  double people_loss_scale = 2.0;  ///< Cauchy scale in units of people_sigma_m
   double people_gate_m = 0.4;      ///< pairs farther apart than this are outliers (first round) [m]
   double min_people_gate_m = 0.2;
   int max_people_pairs = 3000;     ///< per sensor pair (evenly subsampled)
@@ -205,6 +209,7 @@ struct CalibrationResult {
   bool usable = false;            ///< Ceres Summary::IsSolutionUsable()
   std::string solver_summary;     ///< Ceres BriefReport of the last round
   int iterations = 0;             ///< Ceres iterations over all rounds
+  double people_sigma_m = 0.0;    ///< the people pairs' residual scale the last round used [m]
 };
 
 /// Calibrates all sensors. Never throws for a poor result (see quality);

@@ -45,8 +45,10 @@ TEST(CalibrateApp, SimulatedLabWithoutPosesIsCalibratedToCentimetres) {
     ASSERT_TRUE(cal.sensors[i].pose.has_value());
     const geometry::Pose2 e = c0.inverse() * *cal.sensors[i].pose;
     const geometry::Pose2 t = t0.inverse() * *truth.sensors[i].pose;
-    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.03) << cal.sensors[i].name;
-    EXPECT_LT(std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw))), 0.5) << cal.sensors[i].name;
+    // Measured: 1.2 / 0.3 / 0.3 cm, <= 0.08 deg (people's residual scale
+    // measured, not assumed: before, 2.1 / 1.5 / 0.4 cm, <= 0.11 deg).
+    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.015) << cal.sensors[i].name;
+    EXPECT_LT(std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw))), 0.11) << cal.sensors[i].name;
   }
   EXPECT_TRUE(fs::exists(dir + "/out/map.png"));
   EXPECT_TRUE(fs::exists(dir + "/out/map.yaml"));

@@ -237,6 +237,14 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
     // The landscape at the truth next to the chosen pose (debugging aid).
     const JointScorer js(models, o);
     std::vector<bool> placed(truth.size(), true);
+    for (const auto& e : out.result.edges) {
+      const Pose2 t = truth[e.i].inverse() * truth[e.j];
+      std::printf("  edge %d-%d %s ov %.2f amb %d people inliers %d amb %d (err %.2f m %.1f deg) tree %d err %.2f m %.1f deg\n",
+                  e.i, e.j, e.source.c_str(), e.static_overlap, e.static_ambiguous, e.people_inliers,
+                  e.people_ambiguous, std::hypot(e.T_i_j_people.x - t.x, e.T_i_j_people.y - t.y),
+                  geometry::radToDeg(geometry::wrapAngle(e.T_i_j_people.yaw - t.yaw)), e.in_tree,
+                  std::hypot(e.T_i_j.x - t.x, e.T_i_j.y - t.y), geometry::radToDeg(geometry::wrapAngle(e.T_i_j.yaw - t.yaw)));
+    }
     for (std::size_t i = 1; i < truth.size(); ++i) {
       const auto& q = out.result.quality[i];
       const auto& T = out.result.T_site_sensor;

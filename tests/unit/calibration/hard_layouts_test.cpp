@@ -184,6 +184,8 @@ TEST(HardLayouts, DISABLED_SweepFromEnvironment) {
   const char* w = std::getenv("CALIB_HARD_WALKS");
   const std::vector<std::string> layouts = l && *l ? split(l) : layoutNames();
   const int runs = n && *n ? std::atoi(n) : 5;
+  const char* f = std::getenv("CALIB_HARD_FIRST_RUN");  // e.g. one run: FIRST_RUN=4 RUNS=4
+  const int first = f && *f ? std::atoi(f) : 1;
   const std::vector<std::string> walks = w && *w ? split(w) : std::vector<std::string>{"random", "between"};
   std::printf("layout         run walks    sensor     err_cm  err_deg verdict    well\n");
   for (const auto& wk : walks) {
@@ -191,7 +193,7 @@ TEST(HardLayouts, DISABLED_SweepFromEnvironment) {
     for (const auto& name : layouts) {
       Summary s;
       double cpu = 0.0;
-      for (int run = 1; run <= runs; ++run) {
+      for (int run = first; run <= runs; ++run) {
         const LayoutOutcome o = runHardLayout(name, run, wk == "between" ? Walks::kBetween : Walks::kRandom);
         cpu += o.cpu_s;
         print(o);
