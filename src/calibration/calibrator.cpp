@@ -140,7 +140,7 @@ SensorModel buildSensorModel(const SensorRecording& rec, const CalibrationOption
       m.moving_clusters += static_cast<int>(per_scan.back().size());
     }
     m.tracks = buildTracklets(per_scan, o.people);
-    m.samples = peopleSamples(m.tracks);
+    m.samples = peopleSamples(m.tracks, o.people.evidence_window_s);
   }
   return m;
 }
@@ -652,11 +652,36 @@ CalibrationResult calibrateModels(const std::vector<std::unique_ptr<SensorModel>
     group[i] = in[i] && !fixed[i];
     n_free += group[i];
   }
+  // The symmetries of what each sensor sees (its static view matched
+  // against itself: a hall's half turn, a corridor's mirror, a copy slid
+  // along a wall). A pose the pairwise search found may be the image of the
+  // true one under such a symmetry of a placed sensor's view, while the true
+  // one was never among the search's candidates (it shares little with the
+  // others, so its votes are few).
+  std::vector<std::vector<Pose2>> symmetries(n);
+  if (o.landscape.self_symmetries > 0) {
+    for (int i = 0; i < n; ++i) {
+      if (!in[i] || models[i]->env.points.empty()) continue;
+      const PairMatch self = correlativeSearch(models[i]->env, models[i]->field, models[i]->env, models[i]->field, o.search);
+      for (const auto& [S, score] : self.ranked) {
+        if (static_cast<int>(symmetries[i].size()) >= o.landscape.self_symmetries) break;
+        if (near(S, Pose2(), o.landscape.distinct_m, geometry::degToRad(o.landscape.distinct_deg))) continue;
+        if (score < o.landscape.min_symmetry_score * self.ranked.front().second) continue;
+        symmetries[i].push_back(S);
+      }
+    }
+  }
   auto candidatesOf = [&](int j, const std::vector<Pose2>& T) {
     std::vector<Pose2> cands;
     for (int i = 0; i < n; ++i) {
       if (i == j || !in[i]) continue;
       for (const auto& h : all_hyps[{std::min(i, j), std::max(i, j)}]) cands.push_back(T[i] * (i < j ? h : h.inverse()));
+      // The placed sensor's view maps onto itself by G = T_i S T_i^-1: j's pose moved by G fits it as well.
+      for (const auto& S : symmetries[i]) {
+        const Pose2 G = T[i] * S * T[i].inverse();
+        cands.push_back(G * T[j]);
+        cands.push_back(G.inverse() * T[j]);
+      }
     }
     return cands;
   };

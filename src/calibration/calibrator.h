@@ -87,6 +87,12 @@ struct LandscapeOptions {
   double distinct_m = 0.5;      ///< hypotheses this close (and distinct_deg) are one
   double distinct_deg = 8.0;
   int max_switches = 4;         ///< re-placements of sensors the people moved
+  /// Symmetries of each placed sensor's own view (its static points
+  /// matched against themselves, identity left out) that move the other
+  /// sensors to more hypotheses: at most this many per sensor, scoring at
+  /// least this share of the identity's score.
+  int self_symmetries = 6;
+  double min_symmetry_score = 0.3;
   /// The chosen pose is contradicted by people when at least this many of
   /// its samples are expected in other views and fewer than this share agree.
   int contradict_expected = 60;

@@ -178,22 +178,44 @@ PeopleMatch matchPeople(const std::vector<CentroidPair>& pairs, const PeopleOpti
   return out;
 }
 
-PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks) {
+PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks, double window_s) {
   struct Row {
     int64_t t;
     Eigen::Vector2d p, v;
     int track;
   };
   std::vector<Row> rows;
+  const int64_t half = static_cast<int64_t>(0.5 * window_s * 1e9);
   for (std::size_t k = 0; k < tracks.size(); ++k) {
     const Tracklet& tr = tracks[k];
     const std::size_t n = tr.stamp_ns.size();
+    std::size_t lo = 0, hi = 0;  // the window [lo, hi) around sample i
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t lo = i > 0 ? i - 1 : i, hi = i + 1 < n ? i + 1 : i;
-      const double dt = static_cast<double>(tr.stamp_ns[hi] - tr.stamp_ns[lo]) * 1e-9;
-      const Eigen::Vector2d v = dt > 0 ? Eigen::Vector2d((tr.position_m[hi] - tr.position_m[lo]) / dt)
-                                       : Eigen::Vector2d(0, 0);
-      rows.push_back({tr.stamp_ns[i], tr.position_m[i], v, static_cast<int>(k)});
+      // The motion over the window, not from one scan to the next: the
+      // centroid of two legs jumps as they swing and hide each other (most
+      // when a person walks towards the sensor), the walk is smooth. A
+      // least-squares line p(t) = p_i + v (t - t_i) over the window gives
+      // the sample's position and velocity.
+      while (lo < i && tr.stamp_ns[i] - tr.stamp_ns[lo] > half) ++lo;
+      if (hi < i + 1) hi = i + 1;
+      while (hi < n && tr.stamp_ns[hi] - tr.stamp_ns[i] <= half) ++hi;
+      double st = 0, stt = 0, w = 0;
+      Eigen::Vector2d sp(0, 0), stp(0, 0);
+      for (std::size_t m = lo; m < hi; ++m) {
+        const double t = static_cast<double>(tr.stamp_ns[m] - tr.stamp_ns[i]) * 1e-9;
+        st += t;
+        stt += t * t;
+        sp += tr.position_m[m];
+        stp += t * tr.position_m[m];
+        w += 1.0;
+      }
+      const double det = w * stt - st * st;
+      Eigen::Vector2d p = tr.position_m[i], v(0, 0);
+      if (hi - lo >= 3 && det > 1e-12) {
+        v = (w * stp - st * sp) / det;
+        p = (sp - v * st) / w;
+      }
+      rows.push_back({tr.stamp_ns[i], p, v, static_cast<int>(k)});
     }
   }
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });

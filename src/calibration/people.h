@@ -31,6 +31,7 @@ struct PeopleOptions {
   double evidence_free_margin_m = 0.3;///< expected only this far in front of the other's wall [m]
   int evidence_max_samples = 400;     ///< samples per sensor tested (evenly subsampled)
   int shared_person_samples = 5;      ///< agreeing samples that make a tracklet pair one shared person
+  double evidence_window_s = 0.6;     ///< samples' position and velocity fitted over this window [s]
 };
 
 /// One short track of a moving cluster, sensor frame, increasing stamps.
@@ -74,8 +75,9 @@ struct PeopleMatch {
 /// inliers.
 PeopleMatch matchPeople(const std::vector<CentroidPair>& pairs, const PeopleOptions& options = {});
 
-/// Every tracklet sample of one sensor in time order with its velocity
-/// (central difference along its tracklet), sensor frame.
+/// Every tracklet sample of one sensor in time order, sensor frame, with its
+/// position and velocity from a least-squares line through the tracklet's
+/// samples within window_s around it (the walk, not the legs' swing).
 struct PeopleSamples {
   std::vector<int64_t> stamp_ns;
   std::vector<Eigen::Vector2d> position_m;
@@ -86,7 +88,7 @@ struct PeopleSamples {
   double detect_range_m = 0.0;
   std::size_t size() const { return stamp_ns.size(); }
 };
-PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks);
+PeopleSamples peopleSamples(const std::vector<Tracklet>& tracks, double window_s);
 
 /// What people say about the relative placement of two sensors (Glas et
 /// al.): a person one sensor tracks where the other sees open floor (in its

@@ -4,18 +4,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <map>
 #include <stdexcept>
 
+#include "calibration/correlative_search.h"
 #include "calibration/landscape.h"
 #include "sim/rng.h"
 #include "sim/simulate.h"
 #include "sim/world.h"
+#include "sim_calibration.h"
 
 namespace laflector::calibration::hard {
 namespace {
 
 using geometry::Pose2;
+using simtest::freePoint;
 
 sim::Obstacle pillar(const Eigen::Vector2d& c, double r) {
   sim::Obstacle o;
@@ -60,16 +62,6 @@ sim::SensorSpec sensor(const std::string& name, const Eigen::Vector2d& p, double
   s.range_sigma_m = 0.01;
   s.mount_height_m = r.uniform(0.2, 0.3);
   return s;
-}
-
-Eigen::Vector2d freePoint(sim::Rng& r, const sim::World& w, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
-                          double margin) {
-  Eigen::Vector2d p = 0.5 * (lo + hi);
-  for (int i = 0; i < 500; ++i) {
-    p = {r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y())};
-    if (w.clearance(p) >= margin) return p;
-  }
-  return p;
 }
 
 // Where people may walk: inside the walls with 0.5 m to spare.
@@ -216,18 +208,9 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
   out.walks = walks;
   const sim::Scenario sc = makeHardLayout(name, run, walks);
   const sim::SimOutput sim_out = sim::simulate(sc);
-  std::map<std::string, SensorRecording> by;
-  for (const auto& s : sim_out.scans) {
-    auto& rec = by[s.sensor];
-    rec.sensor = s.sensor;
-    rec.scans.push_back(s);
-  }
-  std::vector<SensorRecording> recs;
-  std::vector<Pose2> truth;
-  for (const auto& spec : sc.sensors) {
-    recs.push_back(std::move(by[spec.name]));
-    truth.push_back(spec.pose);
-  }
+  simtest::SimRecordings sr = simtest::recordingsOf(sc, sim_out);
+  const std::vector<SensorRecording>& recs = sr.recordings;
+  const std::vector<Pose2>& truth = sr.truth;
   CalibrationOptions o = options;
   o.pinned_sensor = sc.sensors.front().name;
   o.pinned_pose = truth[0];
@@ -260,11 +243,33 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
                   sc.sensors[i].name.c_str(), ec.walls.matched, ec.walls.conflicts, ec.people.agree,
                   ec.people.expected, ec.people.shared_people, et.walls.matched, et.walls.conflicts, et.people.agree,
                   et.people.expected, et.people.shared_people, q.warning.c_str());
+      if (std::getenv("CALIB_DEBUG_SEARCH")) {
+        for (std::size_t m = 0; m < truth.size(); ++m) {
+          if (m == i) continue;
+          CorrelativeSearchOptions so = o.search;
+          so.candidates = std::atoi(std::getenv("CALIB_DEBUG_SEARCH"));
+          const PairMatch pm = correlativeSearch(models[m]->env, models[m]->field, models[i]->env, models[i]->field, so);
+          const Pose2 t_mi = truth[m].inverse() * truth[i];
+          int rank = -1;
+          for (std::size_t k = 0; k < pm.ranked.size() && rank < 0; ++k) {
+            const Pose2& h = pm.ranked[k].first;
+            if (std::hypot(h.x - t_mi.x, h.y - t_mi.y) < 0.3 &&
+                std::abs(geometry::wrapAngle(h.yaw - t_mi.yaw)) < geometry::degToRad(3.0))
+              rank = static_cast<int>(k);
+          }
+          std::printf("    search %zu-%zu candidates %d ranked %zu: truth at rank %d\n", m, i, so.candidates,
+                      pm.ranked.size(), rank);
+        }
+      }
       for (std::size_t m = 0; m < truth.size(); ++m) {
         if (m == i) continue;
         const PeopleEvidence pe = js.pairPeople(static_cast<int>(m), T[m], static_cast<int>(i), T[i]);
-        std::printf("    pair %s-%s people %d/%d shared %d\n", sc.sensors[m].name.c_str(), sc.sensors[i].name.c_str(),
-                    pe.agree, pe.expected, pe.shared_people);
+        const Pose2 tm = T[0] * truth[0].inverse() * truth[m], ti = T[0] * truth[0].inverse() * truth[i];
+        const PeopleEvidence pt = js.pairPeople(static_cast<int>(m), tm, static_cast<int>(i), ti);
+        std::printf("    pair %s-%s people %d/%d shared %d; both at truth %d/%d shared %d; samples %zu/%zu detect range %.1f/%.1f m\n",
+                    sc.sensors[m].name.c_str(), sc.sensors[i].name.c_str(), pe.agree, pe.expected, pe.shared_people,
+                    pt.agree, pt.expected, pt.shared_people, models[m]->samples.size(), models[i]->samples.size(),
+                    models[m]->samples.detect_range_m, models[i]->samples.detect_range_m);
       }
       for (const auto& h : q.alternatives) {
         std::printf("    alt (%.2f %.2f %.1f) walls %.0f/%d people %d/%d ruled_out %d %s\n", h.T_site_sensor.x,
@@ -274,12 +279,11 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
     }
   }
   for (std::size_t i = 1; i < truth.size(); ++i) {
-    const Pose2 e = out.result.T_site_sensor[0].inverse() * out.result.T_site_sensor[i];
-    const Pose2 t = truth[0].inverse() * truth[i];
+    const simtest::PoseError e = simtest::relativeError(out.result.T_site_sensor, truth, i);
     SensorOutcome so;
     so.sensor = sc.sensors[i].name;
-    so.error_m = std::hypot(e.x - t.x, e.y - t.y);
-    so.error_deg = std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw)));
+    so.error_m = e.m;
+    so.error_deg = e.deg;
     so.well_constrained = out.result.quality[i].well_constrained;
     so.verdict = out.result.quality[i].verdict;
     out.sensors.push_back(so);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <map>
 
 #include <gtest/gtest.h>
 
@@ -13,27 +12,19 @@
 #include "sim/scenario.h"
 #include "sim/simulate.h"
 #include "sim/world.h"
+#include "sim_calibration.h"
 
 namespace laflector::calibration {
 namespace {
 
 using geometry::degToRad;
 using geometry::Pose2;
+using simtest::freePoint;
 
 struct Layout {
   sim::Scenario scenario;
   bool low_overlap = false;
 };
-
-Eigen::Vector2d freePoint(sim::Rng& r, const sim::World& w, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
-                          double margin) {
-  Eigen::Vector2d p = 0.5 * (lo + hi);
-  for (int i = 0; i < 500; ++i) {
-    p = {r.uniform(lo.x(), hi.x()), r.uniform(lo.y(), hi.y())};
-    if (w.clearance(p) >= margin) return p;
-  }
-  return p;
-}
 
 // Layout k: a procedural room; 2-6 sensors at random free poses. Low-overlap
 // layouts put short-range sensors in the middle of a large empty hall, where
@@ -109,18 +100,9 @@ TEST(SimLayouts, CalibratesRandomLayoutsToCentimetres) {
   for (int k = k0; k < k1; ++k) {
     const Layout L = makeLayout(k);
     const sim::SimOutput out = sim::simulate(L.scenario);
-    std::map<std::string, SensorRecording> by;
-    for (const auto& s : out.scans) {
-      auto& rec = by[s.sensor];
-      rec.sensor = s.sensor;
-      rec.scans.push_back(s);
-    }
-    std::vector<SensorRecording> recs;
-    std::vector<Pose2> truth;
-    for (const auto& spec : L.scenario.sensors) {
-      recs.push_back(std::move(by[spec.name]));
-      truth.push_back(spec.pose);
-    }
+    const simtest::SimRecordings sr = simtest::recordingsOf(L.scenario, out);
+    const std::vector<SensorRecording>& recs = sr.recordings;
+    const std::vector<Pose2>& truth = sr.truth;
     CalibrationOptions o;
     o.pinned_pose = truth[0];
     const CalibrationResult r = calibrate(recs, o);
@@ -135,10 +117,8 @@ TEST(SimLayouts, CalibratesRandomLayoutsToCentimetres) {
       }
     }
     for (std::size_t i = 1; i < truth.size(); ++i) {
-      const Pose2 e = r.T_site_sensor[0].inverse() * r.T_site_sensor[i];
-      const Pose2 t = truth[0].inverse() * truth[i];
-      const double dt = std::hypot(e.x - t.x, e.y - t.y);
-      const double dyaw = std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw)));
+      const simtest::PoseError err = simtest::relativeError(r.T_site_sensor, truth, i);
+      const double dt = err.m, dyaw = err.deg;
       dts.push_back(dt);
       dyaws.push_back(dyaw);
       if (L.low_overlap && r.quality[i].initial_from.find("people") != std::string::npos) ++low_overlap_people;
