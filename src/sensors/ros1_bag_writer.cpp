@@ -36,6 +36,57 @@ constexpr const char* kLaserScanDefinition =
     "time stamp\n"
     "string frame_id\n";
 
+constexpr const char* kHeaderDefinition =
+    "================================================================================\n"
+    "MSG: std_msgs/Header\n"
+    "uint32 seq\n"
+    "time stamp\n"
+    "string frame_id\n";
+constexpr const char* kPoseDefinitions =
+    "================================================================================\n"
+    "MSG: geometry_msgs/Point\n"
+    "float64 x\nfloat64 y\nfloat64 z\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Quaternion\n"
+    "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Vector3\n"
+    "float64 x\nfloat64 y\nfloat64 z\n";
+const std::string kOdometryDefinition = std::string(
+    "Header header\n"
+    "string child_frame_id\n"
+    "geometry_msgs/PoseWithCovariance pose\n"
+    "geometry_msgs/TwistWithCovariance twist\n") + kHeaderDefinition +
+    "================================================================================\n"
+    "MSG: geometry_msgs/PoseWithCovariance\n"
+    "geometry_msgs/Pose pose\n"
+    "float64[36] covariance\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Pose\n"
+    "geometry_msgs/Point position\n"
+    "geometry_msgs/Quaternion orientation\n" + kPoseDefinitions +
+    "================================================================================\n"
+    "MSG: geometry_msgs/TwistWithCovariance\n"
+    "geometry_msgs/Twist twist\n"
+    "float64[36] covariance\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/Twist\n"
+    "geometry_msgs/Vector3 linear\n"
+    "geometry_msgs/Vector3 angular\n";
+const std::string kTfDefinition = std::string(
+    "geometry_msgs/TransformStamped[] transforms\n"
+    "================================================================================\n"
+    "MSG: geometry_msgs/TransformStamped\n"
+    "Header header\n"
+    "string child_frame_id\n"
+    "geometry_msgs/Transform transform\n") + kHeaderDefinition +
+    "================================================================================\n"
+    "MSG: geometry_msgs/Transform\n"
+    "geometry_msgs/Vector3 translation\n"
+    "geometry_msgs/Quaternion rotation\n" + kPoseDefinitions;
+constexpr const char* kOdometryMd5 = "cd5e73d190d741a2f92e81eda573aca7";
+constexpr const char* kTfMd5 = "94810edda583a504dfda3829e70d7eec";
+
 struct RosTime {
   uint32_t sec = 0, nsec = 0;
   int64_t ns() const { return static_cast<int64_t>(sec) * 1000000000LL + nsec; }
@@ -199,6 +250,17 @@ void Ros1BagWriter::write(const std::string& topic, const Scan& scan, const std:
   const std::vector<uint8_t> msg = encodeRos1LaserScan(scan, frame_id, impl_->header_seq[topic]++);
   writeMessage(topic, kRos1LaserScanType, kRos1LaserScanMd5, kLaserScanDefinition,
                scan.record_stamp_ns != 0 ? scan.record_stamp_ns : scan.stamp_ns, msg);
+}
+
+void Ros1BagWriter::writeOdometry(const std::string& topic, const OdometrySample& odom) {
+  const auto seq = impl_->header_seq[topic]++;
+  writeMessage(topic, kRos1OdometryType, kOdometryMd5, kOdometryDefinition,
+               odom.record_stamp_ns != 0 ? odom.record_stamp_ns : odom.stamp_ns, encodeRos1Odometry(odom, seq));
+}
+
+void Ros1BagWriter::writeTf(const std::string& topic, const std::vector<FrameTransform>& tfs, int64_t record_ns) {
+  const bool latched = topic == "/tf_static" || topic == "tf_static";
+  writeMessage(topic, kRos1TfType, kTfMd5, kTfDefinition, record_ns, encodeRos1Tf(tfs), latched);
 }
 
 void Ros1BagWriter::writeMessage(const std::string& topic, const std::string& type, const std::string& md5,

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sensors/odometry.h"
 #include "sensors/scan.h"
 
 namespace laflector::sensors {
@@ -37,6 +38,11 @@ class Ros1BagWriter {
   void writeMessage(const std::string& topic, const std::string& type, const std::string& md5,
                     const std::string& definition, int64_t record_stamp_ns, const std::vector<uint8_t>& msg,
                     bool latching = false);
+  /// Appends one nav_msgs/Odometry (header.stamp = header_stamp_ns, or
+  /// stamp_ns when 0; record time = record_stamp_ns, or stamp_ns when 0).
+  void writeOdometry(const std::string& topic, const OdometrySample& odom);
+  /// Appends one tf2_msgs/TFMessage (/tf or /tf_static) recorded at `record_ns`.
+  void writeTf(const std::string& topic, const std::vector<FrameTransform>& tfs, int64_t record_ns);
   /// Writes chunk info, connection records and the index; idempotent.
   void close();
 

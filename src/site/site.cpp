@@ -39,6 +39,34 @@ Eigen::Vector2d readPoint(const YAML::Node& n, const std::string& where) {
   return p;
 }
 
+/// `{x, y, yaw_deg}` or `{x, y, yaw}` (radians).
+geometry::Pose2 readPose(StrictMap& p) {
+  const double x = finite(p.get<double>("x"), p.where(), "x");
+  const double y = finite(p.get<double>("y"), p.where(), "y");
+  std::optional<double> yaw_deg = p.optional<double>("yaw_deg");
+  std::optional<double> yaw_rad = p.optional<double>("yaw");
+  if (yaw_deg && yaw_rad) throw ConfigError(p.where() + ": give yaw_deg or yaw, not both");
+  if (yaw_deg) finite(*yaw_deg, p.where(), "yaw_deg");
+  if (yaw_rad) finite(*yaw_rad, p.where(), "yaw");
+  const double yaw = yaw_deg ? geometry::degToRad(*yaw_deg) : yaw_rad.value_or(0.0);
+  p.finish();
+  return geometry::Pose2(x, y, yaw);
+}
+
+PlatformConfig readPlatform(const YAML::Node& n, const std::string& where) {
+  PlatformConfig pc;
+  if (!n || n.IsNull()) return pc;  // `platform:` alone, as `platform: {}`
+  if (!n.IsMap()) throw ConfigError(where + ": platform: must be a mapping (platform: {} for none of its keys)");
+  StrictMap m(n, where + ": platform");
+  pc.odometry = m.get<std::string>("odometry", "");
+  pc.odom_frame = m.get<std::string>("odom_frame", "odom");
+  pc.base_frame = m.get<std::string>("base_frame", "");
+  if (pc.odom_frame.empty()) throw ConfigError(m.where() + ": key 'odom_frame' must not be empty");
+  if (auto p = m.map("initial_pose")) pc.initial_pose = readPose(*p);
+  m.finish();
+  return pc;
+}
+
 SensorConfig readSensor(StrictMap m) {
   SensorConfig s;
   s.name = m.get<std::string>("name");
@@ -47,18 +75,7 @@ SensorConfig readSensor(StrictMap m) {
   }
   s.topic = m.get<std::string>("topic", "/" + s.name + "/scan");
   s.channel = m.get<std::string>("channel", "SCAN_" + s.name);
-  if (auto p = m.map("pose")) {
-    const double x = finite(p->get<double>("x"), p->where(), "x");
-    const double y = finite(p->get<double>("y"), p->where(), "y");
-    std::optional<double> yaw_deg = p->optional<double>("yaw_deg");
-    std::optional<double> yaw_rad = p->optional<double>("yaw");
-    if (yaw_deg && yaw_rad) throw ConfigError(p->where() + ": give yaw_deg or yaw, not both");
-    if (yaw_deg) finite(*yaw_deg, p->where(), "yaw_deg");
-    if (yaw_rad) finite(*yaw_rad, p->where(), "yaw");
-    const double yaw = yaw_deg ? geometry::degToRad(*yaw_deg) : yaw_rad.value_or(0.0);
-    p->finish();
-    s.pose = geometry::Pose2(x, y, yaw);
-  }
+  if (auto p = m.map("pose")) s.pose = readPose(*p);
   const std::string mount = m.get<std::string>("mount", "leg");
   if (mount == "leg") {
     s.mount = MountHeight::kLeg;
@@ -83,6 +100,7 @@ Site parseNode(const YAML::Node& root, const std::string& where) {
   site.name = m.get<std::string>("name", std::filesystem::path(where).stem().string());
   site.map = m.get<std::string>("map", "");
   site.reference = m.get<std::string>("reference", "");
+  if (m.has("platform")) site.platform = readPlatform(m.node("platform"), where);
   for (auto& sm : m.mapList("sensors")) site.sensors.push_back(readSensor(std::move(sm)));
   if (site.sensors.empty()) throw ConfigError(where + ": 'sensors' must list at least one sensor");
   for (auto& zm : m.mapList("zones")) {
@@ -199,6 +217,24 @@ std::string siteToYaml(const Site& site) {
   o << "name: " << site.name << "\n";
   if (!site.map.empty()) o << "map: " << site.map << "\n";
   if (!site.reference.empty()) o << "reference: " << site.reference << "\n";
+  if (site.platform) {
+    const PlatformConfig& pc = *site.platform;
+    std::vector<std::string> kv;
+    if (!pc.odometry.empty()) kv.push_back("odometry: " + pc.odometry);
+    if (pc.odom_frame != "odom") kv.push_back("odom_frame: " + pc.odom_frame);
+    if (!pc.base_frame.empty()) kv.push_back("base_frame: " + pc.base_frame);
+    if (pc.initial_pose) {
+      std::ostringstream p;
+      p << std::setprecision(10) << "initial_pose: {x: " << pc.initial_pose->x << ", y: " << pc.initial_pose->y
+        << ", yaw_deg: " << geometry::radToDeg(pc.initial_pose->yaw) << "}";
+      kv.push_back(p.str());
+    }
+    if (kv.empty()) o << "platform: {}\n";
+    else {
+      o << "platform:\n";
+      for (const auto& line : kv) o << "  " << line << "\n";
+    }
+  }
   o << "sensors:\n";
   for (const auto& s : site.sensors) {
     o << "  - name: " << s.name << "\n";

@@ -8,6 +8,14 @@
 ///       topic: /lidar_a/scan                   # default /<name>/scan
 ///       pose: {x: 1.0, y: 2.0, yaw_deg: 30.0}  # may be absent until calibrated
 /// Unknown keys are a ConfigError naming the key and the file.
+///
+/// Sensors on a moving body (a robot) add `platform:` (`platform: {}` is
+/// valid); each sensor's `pose:` is then its mount on the platform
+/// (T_platform_sensor) and the platform's pose in the site comes from its
+/// odometry, scan matching or localization (src/platform, docs/platform.md):
+///   platform:
+///     odometry: /odom                          # nav_msgs/Odometry topic, /tf, or LCM channel ODOMETRY
+///     initial_pose: {x: 0, y: 0, yaw_deg: 0}   # platform in the site at the first pose
 
 #include <optional>
 #include <string>
@@ -49,6 +57,22 @@ struct CountingLine {
   Eigen::Vector2d a{0, 0}, b{0, 0};
 };
 
+/// The moving body the sensors are mounted on (site key `platform:`).
+struct PlatformConfig {
+  /// Where its odometry comes from: a nav_msgs/Odometry topic of a ROS bag,
+  /// `/tf` (tf2_msgs/TFMessage, odom_frame -> base_frame), the label of an
+  /// MRPT rawlog's CObservationOdometry, or an LCM channel of
+  /// laflector_lcm.odometry_t. Empty: no odometry.
+  std::string odometry;
+  std::string odom_frame = "odom";  ///< parent frame of the odometry in /tf
+  /// The platform's frame (the odometry's child frame, e.g. base_link);
+  /// empty: the odometry's own child_frame_id.
+  std::string base_frame;
+  /// The platform's pose in the site frame at the first pose the odometry
+  /// gives; absent: the site frame is the odometry frame.
+  std::optional<geometry::Pose2> initial_pose;
+};
+
 struct Site {
   std::string name;                ///< defaults to the file's stem
   std::string map;                 ///< optional static map (.gridmap.gz or map.yaml), relative to the file
@@ -57,6 +81,9 @@ struct Site {
   /// view find people in front of it however long they stand.
   std::string reference;
   std::vector<SensorConfig> sensors;
+  /// Present: the sensors ride on one moving platform and SensorConfig::pose
+  /// is each one's mount on it (T_platform_sensor).
+  std::optional<PlatformConfig> platform;
   std::vector<Zone> zones;
   std::vector<CountingLine> lines;
   std::string source_path;         ///< where it was loaded from (for messages and relative paths)
@@ -66,13 +93,15 @@ struct Site {
   const SensorConfig* findByTopic(const std::string& topic) const;
   const SensorConfig* findByChannel(const std::string& channel) const;
   bool allPosesKnown() const;
+  bool hasPlatform() const { return platform.has_value(); }
 };
 
 /// The site's `reference:` folder resolved against the site file's folder
 /// (absolute paths as given); empty when the site names none.
 std::string referenceDir(const Site& site);
 
-/// Site-frame pose of every sensor, in site order (identity where the site has none).
+/// Site-frame pose of every sensor, in site order (identity where the site
+/// has none). With a platform: each sensor's mount on it (T_platform_sensor).
 std::vector<geometry::Pose2> sensorPoses(const Site& site);
 
 /// Loads and validates a site file; throws ConfigError naming the file and key.

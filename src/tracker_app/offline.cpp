@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/time.h"
+#include "platform/platform_poses.h"
 #include "sensors/site_resolver.h"
 #include "tracker_app/bump_guard.h"
 #include "tracker_app/recalibrated_site.h"
@@ -133,11 +134,34 @@ PipelineOptions loadPipelineOptions(const OfflineOptions& o) {
   return p;
 }
 
-OfflineResult runOffline(const site::Site& site, const SourceFactory& open, const OfflineOptions& o) {
+OfflineResult runOffline(const site::Site& site, const SourceFactory& open, const OfflineOptions& o,
+                         const sensors::OdometryLog* odometry) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const PipelineOptions popt = loadPipelineOptions(o);
+  PipelineOptions popt = loadPipelineOptions(o);
+  // A platform: each scan's sensor pose = platform pose at its stamp * mount.
+  const sensors::OdometryLog no_odometry;
+  const sensors::OdometryLog& odo = odometry ? *odometry : no_odometry;
+  std::vector<std::string> mount_notes;
+  std::vector<geometry::Pose2> mounts;
+  if (site.platform) {
+    mounts = platform::resolveMounts(site, odo, &mount_notes);
+    popt.moving_platform = !site.platform->odometry.empty();
+  } else if (!o.platform_poses_csv.empty()) {
+    throw ConfigError("--platform-poses-csv: the site declares no platform (site key 'platform:')");
+  }
+  auto newPoser = [&]() -> std::unique_ptr<platform::PlatformPoser> {
+    if (!site.platform) return nullptr;
+    return std::make_unique<platform::PlatformPoser>(mounts, platform::makeRecordingProvider(site, odo));
+  };
+  std::unique_ptr<platform::PlatformPoser> poser = newPoser();
+  std::unique_ptr<platform::PlatformPosesCsv> poses_csv;
+  if (!o.platform_poses_csv.empty()) poses_csv = std::make_unique<platform::PlatformPosesCsv>(o.platform_poses_csv);
   TrackerPipeline pipe(site, popt);
   OfflineResult r;
+  r.platform_notes = mount_notes;
+  if (poser) r.platform_source = poser->provider().describe();
+  if (!o.quiet)
+    for (const auto& n : mount_notes) std::cerr << "laflector-tracker: " << n << "\n";
   r.reference = pipe.referenceSource();
   if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   std::unique_ptr<TracksCsvWriter> csv;
@@ -190,7 +214,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   auto measureScan = [&](int s, const sensors::Scan& sc) {
     if (!own_grid || !sensors::checkScan(sc).empty()) return;
     const auto* det = pipe.detector(s);
-    own_grid->insertScan(s, sc, poses[s], det ? det->background() : nullptr);
+    own_grid->insertScan(s, sc, site.platform ? pipe.site().sensors[s].poseOrIdentity() : poses[s],
+                         det ? det->background() : nullptr);
   };
   sensors::Scan scan;
   // Warm-up pass: backgrounds from the start of the recording.
@@ -203,11 +228,17 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       if (std::isfinite(o.warmup_s) && scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
       const int s = sensorOf(scan);
       if (s >= 0) {
+        if (poser) {
+          const auto T = poser->place(s, scan);
+          if (!T) continue;
+          pipe.setSensorPose(s, *T);
+        }
         pipe.warmUp(s, scan);
         measureScan(s, scan);
       }
     }
     source = open();
+    poser = newPoser();  // the tracking pass reads the scans again from the start
   }
   std::vector<std::string> fed_topic(site.sensors.size());
   Progress progress("laflector-tracker", 1000, o.progress && !o.quiet);
@@ -219,6 +250,15 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     if (s < 0) {
       topic_skips.skip("topic not in the site", scan.topic);
       continue;
+    }
+    if (poser) {
+      const auto T = poser->place(s, scan);
+      if (!T) {
+        topic_skips.skip("no platform pose at the scan's stamp", scan.topic + " at " + std::to_string(scan.stamp_ns) + " ns");
+        continue;
+      }
+      pipe.setSensorPose(s, *T);
+      if (poses_csv) poses_csv->write(scan.stamp_ns, poser->last().T_site_platform);
     }
     if (fed_topic[s].empty()) fed_topic[s] = scan.topic;
     if (!any) first_ns = scan.stamp_ns;
@@ -238,6 +278,11 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   }
   progress.finish();
   if (csv) csv->close();
+  if (poses_csv) poses_csv->close();
+  if (poser) {
+    r.platform_posed_scans = poser->placed();
+    r.platform_no_pose_scans = poser->noPose();
+  }
 
   r.updates = pipe.updates();
   r.unique_tracks = pipe.tracker().stats().confirmed_ever;
@@ -270,7 +315,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       const float range = bg->nearestBackground(b);
       if (!std::isfinite(range)) continue;
       const double a = bg->angleMinRad() + static_cast<double>(b) * bg->angleIncrementRad();
-      r.background_points.push_back(poses[s] * Eigen::Vector2d(range * std::cos(a), range * std::sin(a)));
+      const geometry::Pose2 T = site.platform ? pipe.site().sensors[s].poseOrIdentity() : poses[s];
+      r.background_points.push_back(T * Eigen::Vector2d(range * std::cos(a), range * std::sin(a)));
     }
   }
   std::string skips = source->skips().summary();
@@ -324,8 +370,16 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"warmup_s\": " << (std::isfinite(o.warmup_s) ? std::to_string(o.warmup_s) : std::string("\"all\"")) << ",\n"
     << "  \"options\": \"" << jsonEscape(o.options_path.empty() ? "built-in defaults" : o.options_path) << "\",\n"
     << "  \"reference\": \"" << jsonEscape(r.reference) << "\",\n"
-    << "  \"skips\": \"" << jsonEscape(r.skips) << "\",\n"
-    << "  \"sensors\": [";
+    << "  \"skips\": \"" << jsonEscape(r.skips) << "\",\n";
+  if (!r.platform_source.empty()) {
+    s << "  \"platform\": {\"pose_source\": \"" << jsonEscape(r.platform_source)
+      << "\", \"posed_scans\": " << r.platform_posed_scans << ", \"no_pose_scans\": " << r.platform_no_pose_scans
+      << ", \"notes\": [";
+    for (std::size_t i = 0; i < r.platform_notes.size(); ++i)
+      s << (i ? ", " : "") << "\"" << jsonEscape(r.platform_notes[i]) << "\"";
+    s << "]},\n";
+  }
+  s << "  \"sensors\": [";
   for (std::size_t i = 0; i < r.sensors.size(); ++i) {
     const auto& x = r.sensors[i];
     s << (i ? ",\n" : "\n") << "    {\"name\": \"" << jsonEscape(x.name) << "\", \"topic\": \"" << jsonEscape(x.topic)

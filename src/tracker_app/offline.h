@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sensors/odometry.h"
 #include "sensors/scan_source.h"
 #include "tracker_app/track_output.h"
 #include "tracker_app/tracker_pipeline.h"
@@ -23,6 +24,9 @@ struct OfflineOptions {
   std::string summary_json;       ///< --summary-json (optional)
   std::string tracks_lcmlog;      ///< --tracks-lcmlog (optional)
   std::string tracks_png;         ///< --tracks-png: picture of the tracks over the learnt background (optional)
+  /// --platform-poses-csv: `t,x,y,yaw_rad`, the platform's site pose at
+  /// every scan used (a site with `platform:` only).
+  std::string platform_poses_csv;
   std::string options_path;       ///< --options: tracker options YAML (default: built-in = maps/tracker_default.yaml)
   std::string detector_options_path;  ///< --detector-options
   std::string background_dir;     ///< --background
@@ -93,6 +97,12 @@ struct OfflineResult {
   int64_t evidence_static_cells = 0;     ///< static cells of the evidence grid at the end
   int64_t static_support_lost = 0;       ///< tracks deleted for sitting on static structure
   std::vector<SensorSummary> sensors;
+  /// A site with `platform:`: where its pose came from, scans placed on it
+  /// and scans left out for want of a pose at their stamp.
+  std::string platform_source;
+  int64_t platform_posed_scans = 0;
+  int64_t platform_no_pose_scans = 0;
+  std::vector<std::string> platform_notes;  ///< mounts taken from the recording, ...
   /// Where the empty-site reference came from, or "none".
   std::string reference = "none";
   std::vector<calibration::BumpEvent> bump_events;
@@ -109,7 +119,10 @@ using SourceFactory = std::function<std::unique_ptr<sensors::ScanSource>()>;
 
 /// Runs the whole job on a source (tests, the simulator's in-memory
 /// recordings). Writes the outputs named in `o` (tracks_csv may be empty).
-OfflineResult runOffline(const site::Site& site, const SourceFactory& open, const OfflineOptions& o);
+/// A site with `platform:` takes its odometry and static transforms from
+/// `odometry` (nullptr: none).
+OfflineResult runOffline(const site::Site& site, const SourceFactory& open, const OfflineOptions& o,
+                         const sensors::OdometryLog* odometry = nullptr);
 
 /// laflector-tracker's offline job: loads the site, opens the recording
 /// (sensors::openRecording), runs, writes. Throws ConfigError/InputError.

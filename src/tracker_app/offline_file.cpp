@@ -15,7 +15,19 @@ OfflineResult runOfflineFile(const OfflineOptions& o) {
   so.clock = o.header_clock ? sensors::Clock::kHeaderStamp : sensors::Clock::kRecordTime;
   so.topics = o.topics;
   so.quiet = o.quiet;
-  return runOffline(site, [&] { return sensors::openRecording(o.input, so); }, o);
+  if (!site.platform) {
+    if (!o.platform_poses_csv.empty())
+      throw ConfigError("--platform-poses-csv: " + o.site_path + " declares no platform (site key 'platform:')");
+    return runOffline(site, [&] { return sensors::openRecording(o.input, so); }, o);
+  }
+  sensors::OdometryReadOptions oo;
+  oo.topic = site.platform->odometry;
+  oo.odom_frame = site.platform->odom_frame;
+  oo.base_frame = site.platform->base_frame;
+  oo.clock = so.clock;
+  oo.quiet = o.quiet;
+  const sensors::OdometryLog odometry = sensors::readOdometry(o.input, oo);
+  return runOffline(site, [&] { return sensors::openRecording(o.input, so); }, o, &odometry);
 }
 
 }  // namespace laflector::tracker_app

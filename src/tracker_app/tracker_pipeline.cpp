@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -22,6 +23,7 @@ struct Item {
   tracking::MeasurementBatch batch;
   std::shared_ptr<const sensors::Scan> scan;                 // null for detection input
   std::shared_ptr<const std::vector<uint8_t>> person_beams;  // may be null
+  std::optional<geometry::Pose2> T_site_sensor;              // a sensor on a moving platform: where it was
 };
 
 namespace {
@@ -103,6 +105,7 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   counters_.resize(site_.sensors.size());
   detectors_.resize(site_.sensors.size());
   has_scans_.assign(site_.sensors.size(), 0);
+  posed_.assign(site_.sensors.size(), 0);
   visibility_ = std::make_unique<fusion::ScanVisibility>(site::sensorPoses(site_), options_.visibility);
   tracker_.setOracle(visibility_.get());
   tracker_.setClutterMap(&clutter_);
@@ -144,7 +147,7 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
     evidence_view_ = std::make_unique<EvidenceView>(*evidence_);
     tracker_.setStaticEvidence(evidence_view_.get());
   }
-  if (options_.bump_check)
+  if (options_.bump_check && !options_.moving_platform)
     bump_ = std::make_unique<BumpGuard>(
         site_, options_.bump, bumpReferenceDir(site_, options_.bump_reference_dir, options_.background_dir));
 }
@@ -205,6 +208,13 @@ detection::DetectionPipeline& TrackerPipeline::detectorFor(int sensor) {
     }
   }
   return *det;
+}
+
+void TrackerPipeline::setSensorPose(int sensor, const geometry::Pose2& T_site_sensor) {
+  if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return;
+  site_.sensors[sensor].pose = T_site_sensor;
+  posed_[sensor] = 1;
+  if (evidence_ && detectors_[sensor]) detectors_[sensor]->setEvidence(evidence_.get(), T_site_sensor);
 }
 
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
@@ -318,6 +328,7 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   for (auto& m : shapes.measurements) item.batch.measurements.push_back(m);
   item.scan = std::make_shared<const sensors::Scan>(scan);
   item.person_beams = std::move(person);
+  if (posed_[sensor]) item.T_site_sensor = cfg.poseOrIdentity();
   const auto ndet = static_cast<int64_t>(dets.detections.size());
   if (impl_->buffer.push(std::move(item))) {
     ++c.scans;
@@ -393,6 +404,7 @@ void TrackerPipeline::flush() { runReleased(impl_->buffer.flush()); }
 
 void TrackerPipeline::runReleased(std::vector<Item>&& items) {
   for (Item& item : items) {
+    if (item.T_site_sensor) visibility_->setPose(item.sensor, *item.T_site_sensor);
     if (item.scan) visibility_->setScan(item.sensor, item.scan, item.person_beams);
     refreshSiteHull(item.stamp_ns);
     tracker_.update(item.batch);

@@ -57,6 +57,11 @@ struct PipelineOptions {
   double shape_agree_m = 0.25;
   double shape_agree_s = 0.5;
   double shape_agree_angle_deg = 60.0;
+  /// The sensors ride on a moving platform (a site with `platform:` and
+  /// odometry or ego-motion): their poses change scan by scan
+  /// (setSensorPose), so the bumped-sensor guard, which compares each scan
+  /// with a fixed reference view, is off.
+  bool moving_platform = false;
 };
 
 struct SensorCounters {
@@ -91,6 +96,12 @@ class TrackerPipeline {
   /// One scan of sensor `sensor` (in arrival order): detection now, tracking
   /// when the reorder window releases it.
   void addScan(int sensor, const sensors::Scan& scan);
+  /// Places `sensor` in the site for its scans that follow (a sensor on a
+  /// moving platform: T_site_sensor = T_site_platform(stamp) * mount, set
+  /// before each addScan/warmUp). Detections, the evidence grid and the
+  /// occlusion reasoning (when the scan is released) use it. Static sites
+  /// never call it.
+  void setSensorPose(int sensor, const geometry::Pose2& T_site_sensor);
   /// Learns the background of `sensor` from a scan, and the clutter map from
   /// its detections, without tracking (offline warm-up pass over the start
   /// of a recording).
@@ -144,6 +155,7 @@ class TrackerPipeline {
   std::vector<SensorCounters> counters_;
   std::vector<std::unique_ptr<detection::DetectionPipeline>> detectors_;
   std::vector<char> has_scans_;
+  std::vector<char> posed_;  ///< setSensorPose was called for the sensor: items carry their pose
   std::unique_ptr<fusion::ScanVisibility> visibility_;
   tracking::ClutterMap clutter_;
   std::unique_ptr<mapping::EvidenceGrid> evidence_;

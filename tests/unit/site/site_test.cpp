@@ -175,5 +175,57 @@ TEST(SiteTest, ReferenceFolderIsResolvedAgainstTheSiteFileAndSaved) {
   EXPECT_EQ(siteToYaml(none).find("reference"), std::string::npos);
 }
 
+TEST(SitePlatform, EmptyPlatformIsValidAndStaticSitesHaveNone) {
+  const Site still = parseSite("sensors:\n  - name: a\n", "still.yaml");
+  EXPECT_FALSE(still.hasPlatform());
+  for (const char* form : {"platform: {}\n", "platform:\n"}) {
+    const Site s = parseSite(std::string(form) + "sensors:\n  - name: a\n    pose: {x: 0.2, y: 0, yaw_deg: 0}\n",
+                             "robot.yaml");
+    ASSERT_TRUE(s.hasPlatform()) << form;
+    EXPECT_TRUE(s.platform->odometry.empty());
+    EXPECT_EQ(s.platform->odom_frame, "odom");
+    EXPECT_FALSE(s.platform->initial_pose);
+    EXPECT_NE(siteToYaml(s).find("platform: {}"), std::string::npos);
+  }
+}
+
+TEST(SitePlatform, KeysRoundTripAndTyposAreErrors) {
+  const Site s = parseSite(R"(
+platform:
+  odometry: /odom
+  base_frame: base_footprint
+  initial_pose: {x: 1.5, y: -2, yaw_deg: 90}
+sensors:
+  - name: front
+    pose: {x: 0.3, y: 0, yaw_deg: 0}
+)", "robot.yaml");
+  ASSERT_TRUE(s.hasPlatform());
+  EXPECT_EQ(s.platform->odometry, "/odom");
+  EXPECT_EQ(s.platform->base_frame, "base_footprint");
+  ASSERT_TRUE(s.platform->initial_pose);
+  EXPECT_DOUBLE_EQ(s.platform->initial_pose->x, 1.5);
+  EXPECT_NEAR(s.platform->initial_pose->yaw, geometry::kPi / 2, 1e-12);
+  const Site back = parseSite(siteToYaml(s), "back.yaml");
+  ASSERT_TRUE(back.hasPlatform());
+  EXPECT_EQ(back.platform->odometry, "/odom");
+  EXPECT_EQ(back.platform->base_frame, "base_footprint");
+  EXPECT_NEAR(back.platform->initial_pose->yaw, geometry::kPi / 2, 1e-12);
+
+  auto error = [](const std::string& yaml) {
+    try {
+      parseSite(yaml, "robot.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string typo = error("platform: {odometyr: /odom}\nsensors:\n  - name: a\n");
+  EXPECT_NE(typo.find("odometyr"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("robot.yaml"), std::string::npos) << typo;
+  EXPECT_NE(error("platform: [1, 2]\nsensors:\n  - name: a\n").find("platform"), std::string::npos);
+  EXPECT_NE(error("platform: {initial_pose: {x: .nan, y: 0}}\nsensors:\n  - name: a\n").find("finite"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace laflector::site

@@ -1,0 +1,109 @@
+#include "platform/platform_poses.h"
+
+#include <cerrno>
+#include <cstring>
+
+#include "common/error.h"
+#include "common/time.h"
+
+namespace laflector::platform {
+
+namespace {
+std::string stripSlash(std::string s) {
+  while (!s.empty() && s.front() == '/') s.erase(s.begin());
+  return s;
+}
+}  // namespace
+
+std::string platformFrame(const site::Site& site, const sensors::OdometryLog& log) {
+  if (site.platform && !site.platform->base_frame.empty()) return stripSlash(site.platform->base_frame);
+  if (!log.samples.empty() && !log.samples.front().child_frame_id.empty()) return log.samples.front().child_frame_id;
+  return "base_link";
+}
+
+std::vector<geometry::Pose2> resolveMounts(const site::Site& site, const sensors::OdometryLog& log,
+                                           std::vector<std::string>* notes) {
+  std::vector<geometry::Pose2> mounts;
+  const std::string base = platformFrame(site, log);
+  for (const auto& s : site.sensors) {
+    if (s.pose) {
+      mounts.push_back(*s.pose);
+      continue;
+    }
+    std::string frame;
+    for (const auto& [topic, f] : log.scan_frames)
+      if (stripSlash(topic) == stripSlash(s.topic)) frame = f;
+    std::optional<geometry::Pose2> T;
+    if (!frame.empty()) T = sensors::lookupStatic(log.static_transforms, base, frame);
+    if (T) {
+      mounts.push_back(*T);
+      if (notes)
+        notes->push_back("sensor " + s.name + ": mount from the recording's static transforms " + base + " -> " +
+                         frame + " (x " + std::to_string(T->x) + " m, y " + std::to_string(T->y) + " m, yaw " +
+                         std::to_string(geometry::radToDeg(T->yaw)) + " deg)");
+    } else {
+      mounts.emplace_back();
+      if (notes)
+        notes->push_back("sensor " + s.name + ": no pose: in the site and no static transform " + base + " -> " +
+                         (frame.empty() ? std::string("its frame") : frame) +
+                         " in the recording: mounted at the platform's origin");
+    }
+  }
+  return mounts;
+}
+
+std::unique_ptr<PoseProvider> makeRecordingProvider(const site::Site& site, const sensors::OdometryLog& log,
+                                                    const PlatformRunOptions& options) {
+  const site::PlatformConfig pc = site.platform.value_or(site::PlatformConfig());
+  if (pc.odometry.empty()) return std::make_unique<FixedPoseProvider>(pc.initial_pose.value_or(geometry::Pose2()));
+  auto p = std::make_unique<OdometryPoseProvider>(options.odometry, pc.initial_pose,
+                                                  "wheel odometry (" + log.source + "), interpolated");
+  for (const auto& s : log.samples) p->addOdometry(s);
+  return p;
+}
+
+PlatformPoser::PlatformPoser(std::vector<geometry::Pose2> mounts, std::unique_ptr<PoseProvider> provider)
+    : mounts_(std::move(mounts)), provider_(std::move(provider)) {}
+
+std::optional<geometry::Pose2> PlatformPoser::place(int sensor, const sensors::Scan& scan) {
+  if (sensor < 0 || sensor >= static_cast<int>(mounts_.size())) return std::nullopt;
+  const geometry::Pose2& mount = mounts_[static_cast<std::size_t>(sensor)];
+  provider_->addScan(sensor, scan, mount);
+  last_ = provider_->poseAt(scan.stamp_ns);
+  if (!last_.usable()) {
+    ++no_pose_;
+    return std::nullopt;
+  }
+  ++placed_;
+  const geometry::Pose2& T = last_.T_site_platform;
+  // A platform at the site origin places its sensors at exactly their mounts
+  // (a parked platform gives bit for bit the static site's tracks).
+  if (T.x == 0.0 && T.y == 0.0 && T.yaw == 0.0) return mount;
+  return T * mount;
+}
+
+PlatformPosesCsv::PlatformPosesCsv(const std::string& path) : path_(path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw InputError(path + ": cannot create the platform poses CSV (" + std::strerror(errno) + ")");
+  std::fputs("t,x,y,yaw_rad\n", f_);
+}
+
+PlatformPosesCsv::~PlatformPosesCsv() {
+  if (f_) std::fclose(f_);
+}
+
+void PlatformPosesCsv::write(int64_t stamp_ns, const geometry::Pose2& T) {
+  if (!f_) return;
+  std::fprintf(f_, "%.6f,%.4f,%.4f,%.6f\n", nsToSeconds(stamp_ns), T.x, T.y, T.yaw);
+  ++rows_;
+}
+
+void PlatformPosesCsv::close() {
+  if (!f_) return;
+  const bool bad = std::ferror(f_) != 0;
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (bad || !closed) throw InputError(path_ + ": writing the platform poses CSV failed");
+}
+
+}  // namespace laflector::platform

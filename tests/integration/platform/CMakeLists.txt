@@ -1,0 +1,3 @@
+laflector_add_test(moving_platform_test SOURCES moving_platform_test.cpp
+  DEPS laflector::tracker_app laflector::platform laflector::detection laflector::sensors laflector::common TIMEOUT 300)
+add_dependencies(moving_platform_test laflector-tracker)
