@@ -103,6 +103,8 @@ const char* stateName(int s) {
     case 2: return "stale";
     case 3: return "error";
     case 4: return "ended";
+    case 5: return "bumped";
+    case 6: return "lost";
     default: return "?";
   }
 }

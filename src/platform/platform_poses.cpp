@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "common/error.h"
 #include "common/time.h"
@@ -55,11 +56,31 @@ std::vector<geometry::Pose2> resolveMounts(const site::Site& site, const sensors
 std::unique_ptr<PoseProvider> makeRecordingProvider(const site::Site& site, const sensors::OdometryLog& log,
                                                     const PlatformRunOptions& options) {
   const site::PlatformConfig pc = site.platform.value_or(site::PlatformConfig());
-  if (pc.odometry.empty()) return std::make_unique<FixedPoseProvider>(pc.initial_pose.value_or(geometry::Pose2()));
-  auto p = std::make_unique<OdometryPoseProvider>(options.odometry, pc.initial_pose,
-                                                  "wheel odometry (" + log.source + "), interpolated");
-  for (const auto& s : log.samples) p->addOdometry(s);
-  return p;
+  std::unique_ptr<OdometryPoseProvider> odo;
+  if (!pc.odometry.empty()) {
+    odo = std::make_unique<OdometryPoseProvider>(options.odometry, pc.initial_pose,
+                                                 "wheel odometry (" + log.source + "), interpolated");
+    for (const auto& s : log.samples) odo->addOdometry(s);
+  }
+  switch (pc.ego_motion) {
+    case site::EgoMotion::kParked: break;
+    case site::EgoMotion::kOdometry: return odo;
+    case site::EgoMotion::kScanMatching:
+      return std::make_unique<ScanMatchingPoseProvider>(options.scan_matching, pc.initial_pose, std::move(odo));
+    case site::EgoMotion::kMap: {
+      if (site.map.empty())
+        throw ConfigError(site.source_path + ": platform: ego_motion: map needs the site key 'map:' (a .gridmap.gz or map_server map.yaml)");
+      namespace fs = std::filesystem;
+      fs::path mp(site.map);
+      if (mp.is_relative() && !site.source_path.empty()) mp = fs::path(site.source_path).parent_path() / mp;
+      const mapping::StaticMap map = mapping::StaticMap::load(mp.lexically_normal().string());
+      std::unique_ptr<PoseProvider> motion;
+      if (odo) motion = std::move(odo);
+      else motion = std::make_unique<ScanMatchingPoseProvider>(options.scan_matching, pc.initial_pose, nullptr);
+      return std::make_unique<MapLocalizationProvider>(map, options.localization, pc.initial_pose, std::move(motion));
+    }
+  }
+  return std::make_unique<FixedPoseProvider>(pc.initial_pose.value_or(geometry::Pose2()));
 }
 
 PlatformPoser::PlatformPoser(std::vector<geometry::Pose2> mounts, std::unique_ptr<PoseProvider> provider)

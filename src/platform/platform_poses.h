@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "platform/map_localizer.h"
 #include "platform/pose_provider.h"
+#include "platform/scan_matcher.h"
 #include "sensors/odometry.h"
 #include "site/site.h"
 
@@ -31,11 +33,16 @@ std::string platformFrame(const site::Site& site, const sensors::OdometryLog& lo
 /// Options of the recording's pose provider (the `platform:` key decides which).
 struct PlatformRunOptions {
   OdometryInterpolationOptions odometry;
+  ScanMatchingOptions scan_matching;
+  MapLocalizationOptions localization;
 };
 
 /// The pose provider for an offline run over a recording whose odometry
-/// (possibly none) is in `log`: the odometry interpolated when the site
-/// names one, else a parked platform at platform.initial_pose.
+/// (possibly none) is in `log`, as the site's platform.ego_motion says:
+/// parked at platform.initial_pose, the odometry interpolated, or scan
+/// matching (with the odometry as its prior when the site names one), or
+/// localization in the site's `map:` (motion from the odometry, else scan
+/// matching; a global search when the site gives no initial_pose).
 std::unique_ptr<PoseProvider> makeRecordingProvider(const site::Site& site, const sensors::OdometryLog& log,
                                                     const PlatformRunOptions& options = {});
 

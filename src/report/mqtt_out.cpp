@@ -19,6 +19,7 @@ std::string sensorStateName(int state) {
     case S::STATE_ERROR: return "error";
     case S::STATE_ENDED: return "ended";
     case S::STATE_BUMPED: return "bumped";
+    case S::STATE_LOST: return "lost";
     default: return "unknown";
   }
 }

@@ -63,6 +63,15 @@ PlatformConfig readPlatform(const YAML::Node& n, const std::string& where) {
   pc.base_frame = m.get<std::string>("base_frame", "");
   if (pc.odom_frame.empty()) throw ConfigError(m.where() + ": key 'odom_frame' must not be empty");
   if (auto p = m.map("initial_pose")) pc.initial_pose = readPose(*p);
+  const std::string em = m.get<std::string>("ego_motion", pc.odometry.empty() ? "parked" : "odometry");
+  if (em == "parked") pc.ego_motion = EgoMotion::kParked;
+  else if (em == "odometry") pc.ego_motion = EgoMotion::kOdometry;
+  else if (em == "scan_matching") pc.ego_motion = EgoMotion::kScanMatching;
+  else if (em == "map") pc.ego_motion = EgoMotion::kMap;
+  else
+    throw ConfigError(m.where() + ": ego_motion must be parked, odometry, scan_matching or map, not '" + em + "'");
+  if (pc.ego_motion == EgoMotion::kOdometry && pc.odometry.empty())
+    throw ConfigError(m.where() + ": ego_motion: odometry needs key 'odometry' (the odometry topic or channel)");
   m.finish();
   return pc;
 }
@@ -151,6 +160,16 @@ Site parseNode(const YAML::Node& root, const std::string& where) {
 
 }  // namespace
 
+std::string egoMotionName(EgoMotion m) {
+  switch (m) {
+    case EgoMotion::kParked: return "parked";
+    case EgoMotion::kOdometry: return "odometry";
+    case EgoMotion::kScanMatching: return "scan_matching";
+    case EgoMotion::kMap: return "map";
+  }
+  return "parked";
+}
+
 bool isValidSensorName(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name) {
@@ -223,6 +242,8 @@ std::string siteToYaml(const Site& site) {
     if (!pc.odometry.empty()) kv.push_back("odometry: " + pc.odometry);
     if (pc.odom_frame != "odom") kv.push_back("odom_frame: " + pc.odom_frame);
     if (!pc.base_frame.empty()) kv.push_back("base_frame: " + pc.base_frame);
+    if (pc.ego_motion != (pc.odometry.empty() ? EgoMotion::kParked : EgoMotion::kOdometry))
+      kv.push_back("ego_motion: " + egoMotionName(pc.ego_motion));
     if (pc.initial_pose) {
       std::ostringstream p;
       p << std::setprecision(10) << "initial_pose: {x: " << pc.initial_pose->x << ", y: " << pc.initial_pose->y

@@ -57,6 +57,16 @@ struct CountingLine {
   Eigen::Vector2d a{0, 0}, b{0, 0};
 };
 
+/// Where a platform's pose in the site comes from (`platform: {ego_motion: ...}`).
+enum class EgoMotion {
+  kParked,        ///< "parked": it does not move (at initial_pose)
+  kOdometry,      ///< "odometry": wheel odometry interpolated to each scan
+  kScanMatching,  ///< "scan_matching": ICP against a local map of recent scans, odometry as prior when given
+  kMap,           ///< "map": localization in the site's `map:` (odometry or scan matching as the motion)
+};
+/// "parked", "odometry", "scan_matching", "map".
+std::string egoMotionName(EgoMotion m);
+
 /// The moving body the sensors are mounted on (site key `platform:`).
 struct PlatformConfig {
   /// Where its odometry comes from: a nav_msgs/Odometry topic of a ROS bag,
@@ -71,6 +81,9 @@ struct PlatformConfig {
   /// The platform's pose in the site frame at the first pose the odometry
   /// gives; absent: the site frame is the odometry frame.
   std::optional<geometry::Pose2> initial_pose;
+  /// Default: odometry when `odometry` is given, else parked.
+  EgoMotion ego_motion = EgoMotion::kParked;
+  bool moves() const { return ego_motion != EgoMotion::kParked; }
 };
 
 struct Site {

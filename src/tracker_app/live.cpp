@@ -7,12 +7,16 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/detections_t.hpp>
+#include <laflector_lcm/odometry_t.hpp>
 #include <laflector_lcm/scan_t.hpp>
 #include <laflector_lcm/sensor_status_t.hpp>
 
 #include "common/error.h"
 #include "common/time.h"
 #include "detection/lcm_detection_codec.h"
+#include "platform/motion_watch.h"
+#include "platform/platform_poses.h"
+#include "sensors/lcm_odometry_codec.h"
 #include "sensors/lcm_scan_codec.h"
 #include "tracker_app/bump_guard.h"
 #include "tracker_app/recalibrated_site.h"
@@ -32,10 +36,37 @@ struct SensorHealth {
   std::string last_error;
 };
 
+/// A site with `platform:`: its pose provider fed from ODOMETRY (or the
+/// site's channel), each scan placed at its stamp, PLATFORM_POSE out. A
+/// static site: a motion watch per sensor.
+struct LivePlatform {
+  std::unique_ptr<platform::PlatformPoser> poser;
+  std::string odometry_channel;
+  int64_t odometry_msgs = 0;
+  std::vector<std::string> lost;  ///< per sensor: why its last scan had no platform pose ("" = it had one)
+  std::vector<platform::MotionWatch> watches;  ///< static site only
+  std::vector<std::string> moving;              ///< per sensor: the "is moving" message, "" = not moving
+};
+
 class Handler {
  public:
-  Handler(TrackerPipeline& pipe, std::vector<SensorHealth>& health, LiveResult& result)
-      : pipe_(pipe), health_(health), result_(result) {}
+  Handler(TrackerPipeline& pipe, std::vector<SensorHealth>& health, LiveResult& result, LivePlatform& plat,
+          lcm::LCM& lcm, bool quiet)
+      : pipe_(pipe), health_(health), result_(result), plat_(plat), lcm_(lcm), quiet_(quiet) {}
+
+  void onOdometry(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    laflector_lcm::odometry_t msg{};
+    sensors::OdometrySample s;
+    std::string error;
+    if (!sensors::decodeOdometryT(rbuf->data, rbuf->data_size, msg, error) || !sensors::fromLcm(msg, s, error)) {
+      ++result_.bad_messages;
+      if (!quiet_ && result_.bad_messages <= 3) std::cerr << "laflector-tracker: " << channel << ": " << error << "\n";
+      return;
+    }
+    ++plat_.odometry_msgs;
+    ++result_.odometry_msgs;
+    plat_.poser->provider().addOdometry(s);
+  }
 
   void onScan(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     const site::SensorConfig* cfg = pipe_.site().findByChannel(channel);
@@ -61,6 +92,40 @@ class Handler {
     ++h.scans_total;
     ++h.scans_in_period;
     ++result_.scans;
+    if (plat_.poser) {
+      const auto T = plat_.poser->place(s, scan);
+      if (!T) {
+        ++result_.no_pose_scans;
+        const platform::PlatformPose& p = plat_.poser->last();
+        plat_.lost[s] = "no platform pose at the scan's stamp (" + platform::poseStatusName(p.status) + "): " +
+                        (plat_.odometry_channel.empty() ? plat_.poser->provider().describe()
+                         : plat_.odometry_msgs == 0     ? "nothing on " + plat_.odometry_channel + " yet"
+                                                        : "odometry on " + plat_.odometry_channel + " is late or stopped");
+        return;
+      }
+      plat_.lost[s].clear();
+      pipe_.setSensorPose(s, *T);
+      sensors::OdometrySample out;
+      out.stamp_ns = scan.stamp_ns;
+      out.frame_id = "site";
+      out.child_frame_id = "platform";
+      out.T_odom_base = plat_.poser->last().T_site_platform;
+      out.covariance = plat_.poser->last().covariance;
+      const laflector_lcm::odometry_t m = sensors::toLcm(out);
+      lcm_.publish(sensors::kPlatformPoseChannel, &m);
+      ++result_.platform_poses_published;
+    } else if (!plat_.watches.empty()) {
+      if (!plat_.moving[s].empty()) {
+        ++result_.moving_sensor_scans;
+        return;  // a moving sensor of a static site gives no tracks
+      }
+      if (plat_.watches[s].add(scan)) {
+        plat_.moving[s] = platform::movingSensorMessage(cfg->name, plat_.watches[s]);
+        std::cerr << "laflector-tracker: " << plat_.moving[s] << "\n";
+        ++result_.moving_sensor_scans;
+        return;
+      }
+    }
     pipe_.addScan(s, scan);
   }
 
@@ -93,6 +158,9 @@ class Handler {
   TrackerPipeline& pipe_;
   std::vector<SensorHealth>& health_;
   LiveResult& result_;
+  LivePlatform& plat_;
+  lcm::LCM& lcm_;
+  bool quiet_;
 };
 
 }  // namespace
@@ -113,17 +181,32 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.recalibrated_out = o.recalibrated_out;
   oo.model = o.model;
   oo.reorder_window_s = o.reorder_window_s;
-  TrackerPipeline pipe(site, loadPipelineOptions(oo));
+  PipelineOptions popt = loadPipelineOptions(oo);
+  popt.moving_platform = site.platform && site.platform->moves();
+  TrackerPipeline pipe(site, popt);
   if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   lcm::LCM lcm(o.lcm_url);
   if (!lcm.good()) throw InputError("cannot open LCM URL '" + o.lcm_url + "'");
   LiveResult result;
   std::vector<SensorHealth> health(site.sensors.size());
-  Handler handler(pipe, health, result);
+  LivePlatform plat;
+  plat.lost.resize(site.sensors.size());
+  plat.moving.resize(site.sensors.size());
+  if (site.platform) {
+    // Live, the mounts are the site's poses (no static transforms on LCM).
+    const sensors::OdometryLog none;
+    plat.poser = std::make_unique<platform::PlatformPoser>(platform::resolveMounts(site, none),
+                                                           platform::makeRecordingProvider(site, none));
+    plat.odometry_channel = site.platform->odometry;
+  } else {
+    plat.watches.resize(site.sensors.size());
+  }
+  Handler handler(pipe, health, result, plat, lcm, o.quiet);
   for (const auto& s : site.sensors) {
     lcm.subscribe(s.channel, &Handler::onScan, &handler);
     lcm.subscribe(s.detectionsChannel(), &Handler::onDetections, &handler);
   }
+  if (!plat.odometry_channel.empty()) lcm.subscribe(plat.odometry_channel, &Handler::onOdometry, &handler);
   std::unique_ptr<TracksCsvWriter> csv;
   if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv);
   // When every sensor goes quiet the whole reorder window is released at
@@ -200,6 +283,14 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
         st.seconds_since_last_scan = since;
         st.background_mismatch = guard ? guard->watch(static_cast<int>(i)).mismatch() : -1.0;
         st.last_error = h.last_error.empty() ? pipe.counters()[i].last_error : h.last_error;
+        if (!plat.lost[i].empty() && st.state == laflector_lcm::sensor_status_t::STATE_OK) {
+          st.state = laflector_lcm::sensor_status_t::STATE_LOST;
+          st.last_error = plat.lost[i];
+        }
+        if (!plat.moving[i].empty() && st.state != laflector_lcm::sensor_status_t::STATE_STALE) {
+          st.state = laflector_lcm::sensor_status_t::STATE_ERROR;
+          st.last_error = plat.moving[i];
+        }
         if (bumped) {
           // The newest bump event of this sensor says what is going on.
           for (auto it = result.bump_events.rbegin(); it != result.bump_events.rend(); ++it)

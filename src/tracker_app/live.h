@@ -4,6 +4,12 @@
 /// TRACKS at every update and sensor_status_t on STATUS_<name> once a second
 /// out. A sensor that stops goes STALE (its tracks coast, hand over to the
 /// sensors still seeing them, or end); one that comes back is OK again.
+/// A site with `platform:` also takes laflector_lcm.odometry_t on its
+/// odometry channel, places each scan at the platform's pose at its stamp,
+/// and publishes that pose (odometry_t, frame "site") on PLATFORM_POSE; a
+/// sensor whose scans find no platform pose is LOST. In a static site a
+/// sensor found moving is ERROR ("sensor X is moving: declare a platform")
+/// and its scans are left out.
 
 #include <atomic>
 #include <cstdint>
@@ -44,6 +50,10 @@ struct LiveResult {
   int64_t status_published = 0;
   int64_t unique_tracks = 0;
   int64_t bad_messages = 0;
+  int64_t odometry_msgs = 0;            ///< odometry_t accepted (a site with platform:)
+  int64_t no_pose_scans = 0;            ///< scans left out: no platform pose at their stamp (STATUS_ LOST)
+  int64_t platform_poses_published = 0; ///< PLATFORM_POSE messages
+  int64_t moving_sensor_scans = 0;      ///< scans of a static site's sensor found moving (STATUS_ ERROR), left out
   std::vector<calibration::BumpEvent> bump_events;
 };
 

@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/time.h"
+#include "platform/motion_watch.h"
 #include "platform/platform_poses.h"
 #include "sensors/site_resolver.h"
 #include "tracker_app/bump_guard.h"
@@ -145,7 +146,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   std::vector<geometry::Pose2> mounts;
   if (site.platform) {
     mounts = platform::resolveMounts(site, odo, &mount_notes);
-    popt.moving_platform = !site.platform->odometry.empty();
+    popt.moving_platform = site.platform->moves();
   } else if (!o.platform_poses_csv.empty()) {
     throw ConfigError("--platform-poses-csv: the site declares no platform (site key 'platform:')");
   }
@@ -154,6 +155,18 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     return std::make_unique<platform::PlatformPoser>(mounts, platform::makeRecordingProvider(site, odo));
   };
   std::unique_ptr<platform::PlatformPoser> poser = newPoser();
+  // A static site: is one of its sensors moving? Its scans are then left
+  // out (no tracks from it) and it is said once.
+  std::vector<platform::MotionWatch> watches(site.platform ? 0 : site.sensors.size());
+  std::vector<std::string> moving(site.sensors.size());
+  auto isMoving = [&](int s, const sensors::Scan& scan) {
+    if (watches.empty()) return false;
+    if (!moving[s].empty()) return true;
+    if (!watches[s].add(scan)) return false;
+    moving[s] = platform::movingSensorMessage(site.sensors[s].name, watches[s]);
+    std::cerr << "laflector-tracker: " << moving[s] << "\n";
+    return true;
+  };
   std::unique_ptr<platform::PlatformPosesCsv> poses_csv;
   if (!o.platform_poses_csv.empty()) poses_csv = std::make_unique<platform::PlatformPosesCsv>(o.platform_poses_csv);
   TrackerPipeline pipe(site, popt);
@@ -227,7 +240,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       first = false;
       if (std::isfinite(o.warmup_s) && scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
       const int s = sensorOf(scan);
-      if (s >= 0) {
+      if (s >= 0 && !isMoving(s, scan)) {
         if (poser) {
           const auto T = poser->place(s, scan);
           if (!T) continue;
@@ -239,6 +252,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     }
     source = open();
     poser = newPoser();  // the tracking pass reads the scans again from the start
+    for (auto& w : watches) w = platform::MotionWatch();  // (verdicts in `moving` stay)
   }
   std::vector<std::string> fed_topic(site.sensors.size());
   Progress progress("laflector-tracker", 1000, o.progress && !o.quiet);
@@ -249,6 +263,10 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     const int s = sensorOf(scan);
     if (s < 0) {
       topic_skips.skip("topic not in the site", scan.topic);
+      continue;
+    }
+    if (isMoving(s, scan)) {
+      topic_skips.skip("scan of a moving sensor (static site)", site.sensors[s].name);
       continue;
     }
     if (poser) {
@@ -279,6 +297,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   progress.finish();
   if (csv) csv->close();
   if (poses_csv) poses_csv->close();
+  for (std::size_t i = 0; i < moving.size(); ++i)
+    if (!moving[i].empty()) r.moving_sensors.push_back(moving[i]);
   if (poser) {
     r.platform_posed_scans = poser->placed();
     r.platform_no_pose_scans = poser->noPose();
@@ -371,6 +391,12 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"options\": \"" << jsonEscape(o.options_path.empty() ? "built-in defaults" : o.options_path) << "\",\n"
     << "  \"reference\": \"" << jsonEscape(r.reference) << "\",\n"
     << "  \"skips\": \"" << jsonEscape(r.skips) << "\",\n";
+  if (!r.moving_sensors.empty()) {
+    s << "  \"moving_sensors\": [";
+    for (std::size_t i = 0; i < r.moving_sensors.size(); ++i)
+      s << (i ? ", " : "") << "\"" << jsonEscape(r.moving_sensors[i]) << "\"";
+    s << "],\n";
+  }
   if (!r.platform_source.empty()) {
     s << "  \"platform\": {\"pose_source\": \"" << jsonEscape(r.platform_source)
       << "\", \"posed_scans\": " << r.platform_posed_scans << ", \"no_pose_scans\": " << r.platform_no_pose_scans

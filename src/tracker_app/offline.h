@@ -103,6 +103,9 @@ struct OfflineResult {
   int64_t platform_posed_scans = 0;
   int64_t platform_no_pose_scans = 0;
   std::vector<std::string> platform_notes;  ///< mounts taken from the recording, ...
+  /// A static site: "sensor X is moving: declare a platform ..." for each
+  /// sensor found moving (its scans were left out).
+  std::vector<std::string> moving_sensors;
   /// Where the empty-site reference came from, or "none".
   std::string reference = "none";
   std::vector<calibration::BumpEvent> bump_events;

@@ -20,6 +20,7 @@
 #include "testing/test_util.h"
 #include "tracker_app/offline.h"
 #include "tracker_app/track_output.h"
+#include "unit/platform/robot_scene.h"
 
 namespace laflector {
 namespace {
@@ -225,6 +226,45 @@ TEST(ParkedPlatform, TwoLasersAsAParkedPlatformGiveTheStaticSitesTracksByteForBy
   EXPECT_EQ(static_cast<int64_t>(poses.size()), b.scans);
   for (const auto& p : poses) ASSERT_EQ(p.x, 0.0);
   std::filesystem::remove_all(dir);
+}
+
+// Issue 14 part 6: a moving sensor in a static site (no platform:) is found
+// (its background never settles, scan matching finds motion), said on
+// stderr and in the summary, and gives no tracks.
+TEST(MovingSensorInAStaticSite, PersonFollowingOutdoorIsReportedAndGivesNoTracks) {
+  LAFLECTOR_REQUIRE_DATA(bag, "ros1/person_following_outdoor.bag.zip");
+  const std::string dir = testing::makeTempDir("moving_sensor_static_site");
+  std::ofstream(dir + "/site.yaml") << "sensors:\n  - name: laser\n";
+  const auto run = testing::runCommand(testing::binDir() + "/laflector-tracker --site " + dir + "/site.yaml --input " +
+                                       bag + " --tracks-csv " + dir + "/tracks.csv --summary-json " + dir +
+                                       "/summary.json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("sensor laser is moving: declare a platform"), std::string::npos) << run.output;
+  const std::string summary = testing::readFile(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"moving_sensors\": [\"sensor laser is moving"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"unique_tracks\": 0,"), std::string::npos) << summary;
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(MovingPlatform, ARobotInAFurnishedRoomDeclaredStaticIsReported) {
+  // The robot of robot_scene.h drives through its room; the site calls the laser static.
+  const auto r = platform::testscene::driveThrough(platform::testscene::furnishedRoom(), 6.0, kMount);
+  {
+    sensors::Ros1BagWriter w(dir_ + "/room.bag");
+    for (const auto& s : r.scans) w.write("/front/scan", s, "front_laser");
+  }
+  const std::string site = write("room.yaml", "sensors:\n  - name: front\n    topic: /front/scan\n");
+  tracker_app::OfflineOptions o;
+  o.site_path = site;
+  o.input = dir_ + "/room.bag";
+  o.tracks_csv = dir_ + "/room.csv";
+  o.quiet = true;
+  o.progress = false;
+  const auto res = tracker_app::runOfflineFile(o);
+  ASSERT_EQ(res.moving_sensors.size(), 1u);
+  EXPECT_NE(res.moving_sensors[0].find("sensor front is moving: declare a platform"), std::string::npos);
+  EXPECT_EQ(res.unique_tracks, 0);
+  EXPECT_EQ(res.scans, 0);
 }
 
 }  // namespace

@@ -219,6 +219,14 @@ sensors:
     }
     return std::string();
   };
+  EXPECT_EQ(parseSite("platform: {ego_motion: scan_matching}\nsensors:\n  - name: a\n", "r.yaml").platform->ego_motion,
+            EgoMotion::kScanMatching);
+  EXPECT_EQ(s.platform->ego_motion, EgoMotion::kOdometry);  // the default with odometry
+  const Site sm = parseSite("platform: {odometry: /odom, ego_motion: map}\nmap: m.yaml\nsensors:\n  - name: a\n", "r.yaml");
+  EXPECT_EQ(parseSite(siteToYaml(sm), "b.yaml").platform->ego_motion, EgoMotion::kMap);
+  EXPECT_NE(error("platform: {ego_motion: odometry}\nsensors:\n  - name: a\n").find("needs key 'odometry'"),
+            std::string::npos);
+  EXPECT_NE(error("platform: {ego_motion: slam}\nsensors:\n  - name: a\n").find("ego_motion must be"), std::string::npos);
   const std::string typo = error("platform: {odometyr: /odom}\nsensors:\n  - name: a\n");
   EXPECT_NE(typo.find("odometyr"), std::string::npos) << typo;
   EXPECT_NE(typo.find("robot.yaml"), std::string::npos) << typo;

@@ -1,0 +1,97 @@
+#include "platform/motion_watch.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+#include <optional>
+
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPosePDF.h>
+#include <mrpt/slam/CICP.h>
+
+#include "common/time.h"
+#include "geometry/pose2.h"
+
+namespace laflector::platform {
+
+struct MotionWatch::Impl {
+  mrpt::slam::CICP icp;
+  std::optional<mrpt::maps::CSimplePointsMap> reference;
+  std::vector<float> reference_ranges;  ///< NaN where no return
+  int64_t reference_ns = 0;
+};
+
+MotionWatch::MotionWatch(MotionWatchOptions options) : options_(options), impl_(std::make_unique<Impl>()) {
+  auto& o = impl_->icp.options;
+  o.maxIterations = 40;
+  o.thresholdDist = 0.6;
+  o.thresholdAng = 0.0;
+  o.smallestThresholdDist = 0.05;
+  o.skip_cov_calculation = true;
+  o.corresponding_points_decimation = 1;
+}
+MotionWatch::~MotionWatch() = default;
+MotionWatch::MotionWatch(MotionWatch&&) noexcept = default;
+MotionWatch& MotionWatch::operator=(MotionWatch&&) noexcept = default;
+
+bool MotionWatch::add(const sensors::Scan& scan) {
+  if (moving_) return false;
+  if (impl_->reference && scan.stamp_ns - impl_->reference_ns < secondsToNs(options_.check_period_s) &&
+      scan.stamp_ns >= impl_->reference_ns)
+    return false;
+  mrpt::maps::CSimplePointsMap cur;
+  std::vector<float> ranges(scan.size(), std::numeric_limits<float>::quiet_NaN());
+  int n = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.isReturn(i)) continue;
+    ranges[i] = scan.ranges_m[i];
+    const Eigen::Vector2d p = scan.point(i);
+    cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+    ++n;
+  }
+  if (n < options_.min_points) return false;
+  cur.mark_as_modified();
+  bool verdict = false;
+  if (impl_->reference && scan.stamp_ns > impl_->reference_ns) {  // (time going back: start again)
+    mrpt::slam::CICP::TReturnInfo info;
+    const auto pdf = impl_->icp.Align(&*impl_->reference, &cur, mrpt::poses::CPose2D(0, 0, 0), info);
+    const mrpt::poses::CPose2D d = pdf->getMeanVal();
+    ++checks_;
+    last_motion_m_ = std::hypot(d.x(), d.y());
+    last_turn_deg_ = geometry::radToDeg(std::abs(d.phi()));
+    int both = 0, still = 0;
+    if (impl_->reference_ranges.size() == ranges.size())
+      for (std::size_t i = 0; i < ranges.size(); ++i) {
+        const float a = ranges[i], b = impl_->reference_ranges[i];
+        if (std::isnan(a) || std::isnan(b)) continue;
+        ++both;
+        still += std::abs(a - b) <= std::max(options_.still_abs_m, options_.still_rel * a);
+      }
+    last_still_ = both > 0 ? static_cast<double>(still) / both : 0.0;
+    const bool unsettled = last_still_ < options_.max_still_fraction;
+    const bool matched_motion = info.goodness < options_.min_goodness || last_motion_m_ > options_.min_motion_m ||
+                                last_turn_deg_ > options_.min_turn_deg;
+    const bool moved = unsettled && matched_motion;
+    streak_ = moved ? streak_ + 1 : 0;
+    if (streak_ >= options_.moving_checks) {
+      moving_ = true;
+      verdict = true;
+    }
+  }
+  impl_->reference = std::move(cur);
+  impl_->reference_ranges = std::move(ranges);
+  impl_->reference_ns = scan.stamp_ns;
+  return verdict;
+}
+
+std::string movingSensorMessage(const std::string& sensor, const MotionWatch& w) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                " (over the last %.1f s only %.0f%% of its beams kept their range, and scan matching moved it %.2f m, %.1f deg)",
+                w.periodS(), 100.0 * w.lastStillFraction(), w.lastMotionM(), w.lastTurnDeg());
+  return "sensor " + sensor + " is moving: declare a platform (site key 'platform:', docs/platform.md)" + buf;
+}
+
+}  // namespace laflector::platform

@@ -1,0 +1,218 @@
+#include "platform/scan_matcher.h"
+
+#include <ctime>
+
+#include <mrpt/maps/CSimplePointsMap.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPosePDF.h>
+#include <mrpt/slam/CICP.h>
+
+#include "common/time.h"
+
+namespace laflector::platform {
+
+namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+mrpt::poses::CPose2D toMrpt(const geometry::Pose2& p) { return mrpt::poses::CPose2D(p.x, p.y, p.yaw); }
+geometry::Pose2 fromMrpt(const mrpt::poses::CPose2D& p) { return geometry::Pose2(p.x(), p.y(), p.phi()); }
+
+}  // namespace
+
+struct ScanMatchingPoseProvider::Impl {
+  mrpt::slam::CICP icp;
+  struct Keyframe {
+    geometry::Pose2 T_site_platform;
+    std::vector<Eigen::Vector2d> points_site;
+  };
+  std::deque<Keyframe> keyframes;
+  mrpt::maps::CSimplePointsMap local_map;
+  bool map_dirty = true;
+  std::optional<geometry::Pose2> last_keyframe_pose;
+
+  void rebuild() {
+    if (!map_dirty) return;
+    local_map.clear();
+    std::size_t n = 0;
+    for (const auto& k : keyframes) n += k.points_site.size();
+    local_map.reserve(n);
+    for (const auto& k : keyframes)
+      for (const auto& p : k.points_site) local_map.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+    local_map.mark_as_modified();
+    map_dirty = false;
+  }
+};
+
+ScanMatchingPoseProvider::ScanMatchingPoseProvider(ScanMatchingOptions options,
+                                                   std::optional<geometry::Pose2> initial_pose,
+                                                   std::unique_ptr<OdometryPoseProvider> odometry)
+    : options_(options), impl_(std::make_unique<Impl>()), odometry_(std::move(odometry)),
+      initial_(initial_pose.value_or(geometry::Pose2())) {
+  auto& o = impl_->icp.options;
+  o.ICP_algorithm = mrpt::slam::icpClassic;
+  o.maxIterations = static_cast<unsigned>(options_.icp_max_iterations);
+  o.thresholdDist = options_.icp_threshold_m;
+  o.thresholdAng = 0.0;
+  o.ALFA = 0.5;
+  o.smallestThresholdDist = options_.icp_smallest_threshold_m;
+  o.onlyUniqueRobust = false;
+  o.skip_cov_calculation = true;
+  o.skip_quality_calculation = true;
+  o.corresponding_points_decimation = 1;
+}
+
+ScanMatchingPoseProvider::~ScanMatchingPoseProvider() = default;
+
+std::string ScanMatchingPoseProvider::describe() const {
+  return std::string("scan matching (MRPT ICP, scan to local map)") +
+         (odometry_ ? " with " + odometry_->describe() + " as the prior" : ", constant-velocity prior");
+}
+
+void ScanMatchingPoseProvider::addOdometry(const sensors::OdometrySample& s) {
+  if (odometry_) odometry_->addOdometry(s);
+}
+
+void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, const geometry::Pose2& mount) {
+  const double cpu0 = threadCpuMs();
+  MatchRecord rec;
+  rec.stamp_ns = scan.stamp_ns;
+  rec.sensor = sensor;
+  if (!trajectory_.empty() && scan.stamp_ns < trajectory_.back().first) {
+    skips_.skip("scan older than the last matched one", std::to_string(scan.stamp_ns) + " ns");
+    return;
+  }
+  // Points in the platform frame, thinned.
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(scan.size());
+  Eigen::Vector2d last(1e9, 1e9);
+  const double sp2 = options_.point_spacing_m * options_.point_spacing_m;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.isReturn(i) || scan.ranges_m[i] > options_.max_range_m) continue;
+    const Eigen::Vector2d p = mount * scan.point(i);
+    if ((p - last).squaredNorm() < sp2) continue;
+    pts.push_back(p);
+    last = p;
+  }
+  // The prior.
+  geometry::Pose2 prior = initial_;
+  if (!trajectory_.empty()) {
+    const auto& [t1, T1] = trajectory_.back();
+    bool from_odometry = false;
+    if (odometry_) {
+      const PlatformPose a = odometry_->poseAt(t1), b = odometry_->poseAt(scan.stamp_ns);
+      if (a.usable() && b.usable()) {
+        prior = T1 * (a.T_site_platform.inverse() * b.T_site_platform);
+        from_odometry = true;
+      }
+    }
+    if (!from_odometry && trajectory_.size() >= 2) {
+      const auto& [t0, T0] = trajectory_[trajectory_.size() - 2];
+      const double f = t1 > t0 ? static_cast<double>(scan.stamp_ns - t1) / static_cast<double>(t1 - t0) : 0.0;
+      prior = T1 * interpolate(geometry::Pose2(), T0.inverse() * T1, std::min(f, 3.0));
+    } else if (!from_odometry) {
+      prior = T1;
+    }
+  } else if (odometry_) {
+    // The first scan: the site pose wheel odometry gives (its initial_pose is this one's).
+    const PlatformPose a = odometry_->poseAt(scan.stamp_ns);
+    if (a.usable()) prior = a.T_site_platform;
+  }
+  geometry::Pose2 pose = prior;
+  if (!impl_->keyframes.empty() && static_cast<int>(pts.size()) >= options_.min_points) {
+    impl_->rebuild();
+    mrpt::maps::CSimplePointsMap cur;
+    cur.reserve(pts.size());
+    for (const auto& p : pts) cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+    cur.mark_as_modified();
+    mrpt::slam::CICP::TReturnInfo info;
+    const auto pdf = impl_->icp.Align(&impl_->local_map, &cur, toMrpt(prior), info);
+    const geometry::Pose2 est = fromMrpt(pdf->getMeanVal());
+    rec.goodness = info.goodness;
+    rec.iterations = static_cast<int>(info.nIterations);
+    const geometry::Pose2 corr = prior.inverse() * est;
+    const bool plausible = std::hypot(corr.x, corr.y) <= options_.max_correction_m &&
+                           std::abs(corr.yaw) <= geometry::degToRad(options_.max_correction_deg);
+    if (info.goodness >= options_.min_goodness && plausible) {
+      pose = est;
+      rec.matched = true;
+      ++matched_;
+    } else {
+      ++rejected_;
+      skips_.skip("scan match not trusted: the prior is used",
+                  "goodness " + std::to_string(info.goodness) + (plausible ? "" : ", implausible correction"));
+    }
+  }
+  // Keyframes.
+  const auto& lk = impl_->last_keyframe_pose;
+  bool key = !lk || impl_->keyframes.size() < 2;
+  if (!key) {
+    const geometry::Pose2 d = lk->inverse() * pose;
+    key = std::hypot(d.x, d.y) >= options_.keyframe_distance_m ||
+          std::abs(d.yaw) >= geometry::degToRad(options_.keyframe_angle_deg);
+  }
+  if (key && (rec.matched || impl_->keyframes.empty() || impl_->keyframes.size() < 2) && !pts.empty()) {
+    Impl::Keyframe k;
+    k.T_site_platform = pose;
+    // The reference is densified along the surfaces (consecutive returns
+    // closer than densify_gap_m joined every densify_step_m): point-to-point
+    // ICP against a sparse reference is biased toward no motion along walls
+    // (the new scan's points pair with the old points of the same beams).
+    const geometry::Pose2 T = pose * mount;
+    Eigen::Vector2d prev(1e9, 1e9);
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (!scan.isReturn(i) || scan.ranges_m[i] > options_.max_range_m) {
+        prev = Eigen::Vector2d(1e9, 1e9);
+        continue;
+      }
+      const Eigen::Vector2d q = T * scan.point(i);
+      const double gap = (q - prev).norm();
+      if (gap <= options_.densify_gap_m) {
+        const int n = static_cast<int>(gap / options_.densify_step_m);
+        for (int j = 1; j < n; ++j) k.points_site.push_back(prev + (q - prev) * (static_cast<double>(j) / n));
+      }
+      k.points_site.push_back(q);
+      prev = q;
+    }
+    impl_->keyframes.push_back(std::move(k));
+    while (static_cast<int>(impl_->keyframes.size()) > options_.local_map_keyframes) impl_->keyframes.pop_front();
+    impl_->map_dirty = true;
+    impl_->last_keyframe_pose = pose;
+  }
+  if (!trajectory_.empty() && trajectory_.back().first == scan.stamp_ns) trajectory_.back().second = pose;
+  else trajectory_.emplace_back(scan.stamp_ns, pose);
+  while (trajectory_.size() > 64) trajectory_.pop_front();
+  rec.cpu_ms = threadCpuMs() - cpu0;
+  records_.push_back(rec);
+}
+
+PlatformPose ScanMatchingPoseProvider::poseAt(int64_t t) {
+  PlatformPose out;
+  out.stamp_ns = t;
+  if (trajectory_.empty()) return out;
+  auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
+                             [](const std::pair<int64_t, geometry::Pose2>& a, int64_t v) { return a.first < v; });
+  if (it != trajectory_.end() && it->first == t) {
+    out.T_site_platform = it->second;
+    out.status = PoseStatus::kOk;
+  } else if (it != trajectory_.end() && it != trajectory_.begin()) {
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    out.T_site_platform =
+        interpolate(a.second, b.second, static_cast<double>(t - a.first) / static_cast<double>(b.first - a.first));
+    out.status = PoseStatus::kOk;
+  } else {
+    const auto& a = it == trajectory_.end() ? trajectory_.back() : trajectory_.front();
+    if (std::abs(t - a.first) > secondsToNs(0.25)) return out;
+    out.T_site_platform = a.second;
+    out.status = PoseStatus::kExtrapolated;
+  }
+  if (!records_.empty()) out.quality = records_.back().goodness;
+  return out;
+}
+
+}  // namespace laflector::platform

@@ -1,0 +1,84 @@
+#pragma once
+/// @file Ego-motion from the scans themselves: each scan is aligned with
+/// MRPT's ICP (mrpt::slam::CICP) against a local map of the last keyframes
+/// (scan-to-local-map; the first scans against each other), starting from a
+/// prior: wheel odometry's motion since the last scan when there is
+/// odometry (the match then corrects its drift and slip), else a constant
+/// velocity. A match that explains too few points is not trusted: the pose
+/// follows the prior and the scan is counted.
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "platform/pose_provider.h"
+
+namespace laflector::platform {
+
+struct ScanMatchingOptions {
+  /// A new keyframe enters the local map when the platform moved this far
+  /// (or turned this much) since the last one.
+  double keyframe_distance_m = 0.20;
+  double keyframe_angle_deg = 8.0;
+  int local_map_keyframes = 10;       ///< keyframes in the local map
+  double point_spacing_m = 0.04;      ///< scan points closer than this to the last kept one are dropped
+  double max_range_m = 30.0;          ///< returns beyond are not matched
+  int min_points = 30;                ///< fewer points: no match (prior only)
+  /// Keyframe surfaces: consecutive returns closer than densify_gap_m are
+  /// joined by points every densify_step_m [m].
+  double densify_gap_m = 0.25;
+  double densify_step_m = 0.02;
+  /// ICP: correspondence distance at the start and where it stops [m],
+  /// iterations.
+  double icp_threshold_m = 0.5;
+  double icp_smallest_threshold_m = 0.03;
+  int icp_max_iterations = 60;
+  /// A match is trusted when at least this fraction of the scan's points
+  /// found a correspondence (CICP goodness), and it moved the prior by no
+  /// more than max_correction_m / max_correction_deg.
+  double min_goodness = 0.45;
+  double max_correction_m = 0.5;
+  double max_correction_deg = 15.0;
+};
+
+/// One matched scan (for diagnostics and benchmarks).
+struct MatchRecord {
+  int64_t stamp_ns = 0;
+  int sensor = 0;
+  bool matched = false;       ///< ICP result used (else the prior)
+  double goodness = 0.0;      ///< CICP goodness [0, 1]
+  int iterations = 0;
+  double cpu_ms = 0.0;        ///< thread CPU time of this scan's match [ms]
+};
+
+class ScanMatchingPoseProvider : public PoseProvider {
+ public:
+  /// `odometry`: optional wheel odometry (its samples arrive through
+  /// addOdometry) used as the prior; nullptr: constant-velocity prior.
+  ScanMatchingPoseProvider(ScanMatchingOptions options, std::optional<geometry::Pose2> initial_pose,
+                           std::unique_ptr<OdometryPoseProvider> odometry = nullptr);
+  ~ScanMatchingPoseProvider() override;
+  void addOdometry(const sensors::OdometrySample& sample) override;
+  void addScan(int sensor, const sensors::Scan& scan, const geometry::Pose2& T_platform_sensor) override;
+  PlatformPose poseAt(int64_t stamp_ns) override;
+  std::string describe() const override;
+
+  const std::vector<MatchRecord>& records() const { return records_; }
+  int64_t matched() const { return matched_; }
+  int64_t rejected() const { return rejected_; }
+
+ private:
+  struct Impl;
+  const ScanMatchingOptions options_;
+  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<OdometryPoseProvider> odometry_;
+  /// Matched poses, stamp order (the last few; poseAt interpolates between them).
+  std::deque<std::pair<int64_t, geometry::Pose2>> trajectory_;
+  std::vector<MatchRecord> records_;
+  int64_t matched_ = 0, rejected_ = 0;
+  geometry::Pose2 initial_;
+};
+
+}  // namespace laflector::platform
