@@ -1,6 +1,6 @@
 # The moving platform: its pose in the site frame at any scan stamp (odometry
 # interpolation; later scan matching and map localization). No LCM inside.
 laflector_add_library(platform
-  SOURCES pose_provider.cpp platform_poses.cpp scan_matcher.cpp motion_watch.cpp map_localizer.cpp
+  SOURCES pose_provider.cpp platform_poses.cpp scan_matcher.cpp motion_watch.cpp map_localizer.cpp pose_eval.cpp
   DEPS laflector::mapping laflector::sensors laflector::site laflector::geometry laflector::common Eigen3::Eigen)
 target_link_libraries(laflector_platform PRIVATE mrpt::slam mrpt::maps opencv_core opencv_imgproc)

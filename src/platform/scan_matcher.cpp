@@ -1,6 +1,7 @@
 #include "platform/scan_matcher.h"
 
 #include <ctime>
+#include <map>
 
 #include <mrpt/maps/CSimplePointsMap.h>
 #include <mrpt/poses/CPose2D.h>
@@ -30,23 +31,30 @@ struct ScanMatchingPoseProvider::Impl {
     geometry::Pose2 T_site_platform;
     std::vector<Eigen::Vector2d> points_site;
   };
-  std::deque<Keyframe> keyframes;
-  mrpt::maps::CSimplePointsMap local_map;
-  bool map_dirty = true;
-  std::optional<geometry::Pose2> last_keyframe_pose;
-
-  void rebuild() {
-    if (!map_dirty) return;
-    local_map.clear();
-    std::size_t n = 0;
-    for (const auto& k : keyframes) n += k.points_site.size();
-    local_map.reserve(n);
-    for (const auto& k : keyframes)
-      for (const auto& p : k.points_site) local_map.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
-    local_map.mark_as_modified();
-    map_dirty = false;
-  }
+  /// One local map per sensor: each sensor's scans are matched with its own
+  /// recent keyframes (two lasers' views of one scene, each matched with the
+  /// other's, were seen to pull a platform half a metre apart).
+  struct LocalMap {
+    std::deque<Keyframe> keyframes;
+    mrpt::maps::CSimplePointsMap local_map;
+    bool map_dirty = true;
+    std::optional<geometry::Pose2> last_keyframe_pose;
+    void rebuild();
+  };
+  std::map<int, LocalMap> maps;
 };
+
+void ScanMatchingPoseProvider::Impl::LocalMap::rebuild() {
+  if (!map_dirty) return;
+  local_map.clear();
+  std::size_t n = 0;
+  for (const auto& k : keyframes) n += k.points_site.size();
+  local_map.reserve(n);
+  for (const auto& k : keyframes)
+    for (const auto& p : k.points_site) local_map.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+  local_map.mark_as_modified();
+  map_dirty = false;
+}
 
 ScanMatchingPoseProvider::ScanMatchingPoseProvider(ScanMatchingOptions options,
                                                    std::optional<geometry::Pose2> initial_pose,
@@ -110,12 +118,20 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
         from_odometry = true;
       }
     }
-    if (!from_odometry && trajectory_.size() >= 2) {
-      const auto& [t0, T0] = trajectory_[trajectory_.size() - 2];
-      const double f = t1 > t0 ? static_cast<double>(scan.stamp_ns - t1) / static_cast<double>(t1 - t0) : 0.0;
-      prior = T1 * interpolate(geometry::Pose2(), T0.inverse() * T1, std::min(f, 3.0));
-    } else if (!from_odometry) {
+    if (!from_odometry) {
+      // Constant velocity, measured over at least 50 ms (two sensors' scans
+      // a millisecond apart would turn match noise into speed).
+      const auto* older = static_cast<const std::pair<int64_t, geometry::Pose2>*>(nullptr);
+      for (auto it = trajectory_.rbegin(); it != trajectory_.rend(); ++it)
+        if (t1 - it->first >= secondsToNs(0.05)) {
+          older = &*it;
+          break;
+        }
       prior = T1;
+      if (older) {
+        const double f = static_cast<double>(scan.stamp_ns - t1) / static_cast<double>(t1 - older->first);
+        prior = T1 * interpolate(geometry::Pose2(), older->second.inverse() * T1, std::min(f, 1.5));
+      }
     }
   } else if (odometry_) {
     // The first scan: the site pose wheel odometry gives (its initial_pose is this one's).
@@ -123,14 +139,15 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
     if (a.usable()) prior = a.T_site_platform;
   }
   geometry::Pose2 pose = prior;
-  if (!impl_->keyframes.empty() && static_cast<int>(pts.size()) >= options_.min_points) {
-    impl_->rebuild();
+  Impl::LocalMap& lm = impl_->maps[sensor];
+  if (!lm.keyframes.empty() && static_cast<int>(pts.size()) >= options_.min_points) {
+    lm.rebuild();
     mrpt::maps::CSimplePointsMap cur;
     cur.reserve(pts.size());
     for (const auto& p : pts) cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
     cur.mark_as_modified();
     mrpt::slam::CICP::TReturnInfo info;
-    const auto pdf = impl_->icp.Align(&impl_->local_map, &cur, toMrpt(prior), info);
+    const auto pdf = impl_->icp.Align(&lm.local_map, &cur, toMrpt(prior), info);
     const geometry::Pose2 est = fromMrpt(pdf->getMeanVal());
     rec.goodness = info.goodness;
     rec.iterations = static_cast<int>(info.nIterations);
@@ -148,14 +165,14 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
     }
   }
   // Keyframes.
-  const auto& lk = impl_->last_keyframe_pose;
-  bool key = !lk || impl_->keyframes.size() < 2;
+  const auto& lk = lm.last_keyframe_pose;
+  bool key = !lk || lm.keyframes.size() < 2;
   if (!key) {
     const geometry::Pose2 d = lk->inverse() * pose;
     key = std::hypot(d.x, d.y) >= options_.keyframe_distance_m ||
           std::abs(d.yaw) >= geometry::degToRad(options_.keyframe_angle_deg);
   }
-  if (key && (rec.matched || impl_->keyframes.empty() || impl_->keyframes.size() < 2) && !pts.empty()) {
+  if (key && (rec.matched || lm.keyframes.size() < 2) && !pts.empty()) {
     Impl::Keyframe k;
     k.T_site_platform = pose;
     // The reference is densified along the surfaces (consecutive returns
@@ -178,10 +195,10 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
       k.points_site.push_back(q);
       prev = q;
     }
-    impl_->keyframes.push_back(std::move(k));
-    while (static_cast<int>(impl_->keyframes.size()) > options_.local_map_keyframes) impl_->keyframes.pop_front();
-    impl_->map_dirty = true;
-    impl_->last_keyframe_pose = pose;
+    lm.keyframes.push_back(std::move(k));
+    while (static_cast<int>(lm.keyframes.size()) > options_.local_map_keyframes) lm.keyframes.pop_front();
+    lm.map_dirty = true;
+    lm.last_keyframe_pose = pose;
   }
   if (!trajectory_.empty() && trajectory_.back().first == scan.stamp_ns) trajectory_.back().second = pose;
   else trajectory_.emplace_back(scan.stamp_ns, pose);

@@ -3,7 +3,7 @@
 laflector_add_library(sensors
   SOURCES scan.cpp lcm_scan_codec.cpp
           byte_io.cpp scan_hygiene.cpp ros_laser_scan.cpp zip_reader.cpp
-          ros_odometry.cpp lcm_odometry_codec.cpp odometry_reader.cpp
+          ros_odometry.cpp lcm_odometry_codec.cpp odometry_reader.cpp ros2_odometry.cpp
           ros1_bag.cpp ros1_bag_source.cpp ros1_bag_writer.cpp
           ros2_bag_source.cpp rawlog.cpp lcm_log_source.cpp recording.cpp site_resolver.cpp
   DEPS laflector::common laflector::geometry laflector::site laflector::lcm_types Eigen3::Eigen)

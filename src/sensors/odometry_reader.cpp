@@ -11,6 +11,8 @@
 #include "sensors/lcm_log_events.h"
 #include "sensors/lcm_odometry_codec.h"
 #include "sensors/odometry.h"
+#include "sensors/odometry_readers.h"
+#include "sensors/recording_sources.h"
 #include "sensors/ros1_bag.h"
 #include "sensors/ros_laser_scan.h"
 #include "sensors/scan_hygiene.h"
@@ -20,49 +22,14 @@
 namespace laflector::sensors {
 namespace {
 
+using detail::isTfType;
+using detail::keepStatic;
+using detail::TfOdometry;
+
 std::string stripSlash(std::string s) {
   while (!s.empty() && s.front() == '/') s.erase(s.begin());
   return s;
 }
-
-bool isTfType(const std::string& type) {
-  return type == kRos1TfType || type == kRos1OldTfType || type == kRos2TfType;
-}
-
-/// Keeps the newest transform of each (parent, child) pair.
-void keepStatic(std::vector<FrameTransform>& kept, const std::vector<FrameTransform>& tfs) {
-  for (const auto& t : tfs) {
-    auto it = std::find_if(kept.begin(), kept.end(),
-                           [&](const FrameTransform& k) { return k.parent == t.parent && k.child == t.child; });
-    if (it == kept.end()) kept.push_back(t);
-    else *it = t;
-  }
-}
-
-/// Samples of /tf: the odom_frame -> base_frame transforms (base_frame
-/// empty: the first child of odom_frame).
-class TfOdometry {
- public:
-  TfOdometry(const OdometryReadOptions& o) : odom_(stripSlash(o.odom_frame)), base_(stripSlash(o.base_frame)) {}
-  void add(const std::vector<FrameTransform>& tfs, int64_t record_ns, OdometryLog& log) {
-    for (const auto& t : tfs) {
-      if (t.parent != odom_) continue;
-      if (base_.empty()) base_ = t.child;
-      if (t.child != base_) continue;
-      OdometrySample s;
-      s.header_stamp_ns = t.stamp_ns;
-      s.record_stamp_ns = record_ns;
-      s.frame_id = t.parent;
-      s.child_frame_id = t.child;
-      s.T_odom_base = t.T_parent_child;
-      log.samples.push_back(s);
-    }
-  }
-  const std::string& odom() const { return odom_; }
-
- private:
-  std::string odom_, base_;
-};
 
 /// Stamps on the chosen clock, stamp order, duplicates counted and dropped,
 /// velocities filled from the poses where the source has none.
@@ -218,10 +185,11 @@ OdometryLog readOdometry(const std::string& path, const OdometryReadOptions& o) 
   switch (detectFormat(path)) {
     case RecordingFormat::kRos1Bag: readRos1(path, o, log); break;
     case RecordingFormat::kLcmLog: readLcmLog(path, o, log); break;
-    case RecordingFormat::kRos2Bag:
+    case RecordingFormat::kRos2Bag: readRos2Odometry(path, o, log); break;
     case RecordingFormat::kMrptRawlog:
-      if (o.topic.empty()) return log;
-      throw InputError(path + ": reading odometry from a " + formatName(detectFormat(path)) + " is not supported yet");
+      if (o.topic.empty()) return log;  // no static transforms in rawlogs
+      readRawlogOdometry(path, o, log);
+      break;
     case RecordingFormat::kUnknown:
       throw InputError(path + ": unknown recording format (no odometry read)");
   }

@@ -8,6 +8,7 @@
 #include <mrpt/io/CFileOutputStream.h>
 #include <mrpt/maps/registerAllClasses.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CObservationOdometry.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/obs/registerAllClasses.h>
 #include <mrpt/poses/CPose3D.h>
@@ -18,7 +19,11 @@
 #include <mutex>
 #include <set>
 
+#include <cmath>
+#include <set>
+
 #include "common/error.h"
+#include "sensors/odometry.h"
 #include "sensors/recording_sources.h"
 #include "sensors/scan_hygiene.h"
 #include "site/site.h"
@@ -224,6 +229,60 @@ void RawlogWriter::close() {
 
 std::unique_ptr<ScanSource> openRawlog(const std::string& path, const SourceOptions& options) {
   return std::make_unique<RawlogSource>(path, options);
+}
+
+void readRawlogOdometry(const std::string& path, const OdometryReadOptions& o, OdometryLog& log) {
+  registerMrptClasses();
+  mrpt::io::CFileGZInputStream f;
+  if (!f.open(path)) throw InputError(path + ": cannot open the rawlog");
+  auto arch = mrpt::serialization::archiveFrom(f);
+  const bool any = o.topic.empty() || o.topic == "odometry";
+  std::set<std::string> labels;
+  std::size_t entry = 0;
+  while (!f.checkEOF()) {
+    mrpt::serialization::CSerializable::Ptr object;
+    const uint64_t before = f.getPosition();
+    try {
+      object = arch.ReadObject();
+    } catch (const std::exception&) {
+      if (f.getPosition() == before && f.checkEOF()) break;
+      log.skips.skip(f.checkEOF() ? skip_reason::kTruncated : skip_reason::kCorruptFile,
+                     path + ": rawlog entry " + std::to_string(entry) + " cannot be read; the rest is lost");
+      break;
+    }
+    ++entry;
+    auto take = [&](const mrpt::obs::CObservation::Ptr& ob) {
+      if (!ob || !IS_CLASS(*ob, mrpt::obs::CObservationOdometry)) return;
+      const auto& od = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*ob);
+      labels.insert(od.sensorLabel);
+      if (!any && od.sensorLabel != o.topic) return;
+      OdometrySample s;
+      s.header_stamp_ns = s.record_stamp_ns = mrptToNs(od.timestamp);
+      s.frame_id = "odom";
+      s.child_frame_id = o.base_frame.empty() ? "base_link" : o.base_frame;
+      if (!std::isfinite(od.odometry.x()) || !std::isfinite(od.odometry.y()) || !std::isfinite(od.odometry.phi())) {
+        log.skips.skip(skip_reason::kMalformed, path + ": CObservationOdometry " + std::to_string(entry) + " is not finite");
+        return;
+      }
+      s.T_odom_base = geometry::Pose2(od.odometry.x(), od.odometry.y(), od.odometry.phi());
+      if (od.hasVelocities) {
+        s.vx_mps = od.velocityLocal.vx;
+        s.vy_mps = od.velocityLocal.vy;
+        s.wz_radps = od.velocityLocal.omega;
+      }
+      log.samples.push_back(std::move(s));
+    };
+    if (auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation>(object)) take(obs);
+    if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
+      for (const auto& x : *sf) take(x);
+  }
+  if (log.samples.empty() && !any) {
+    std::string have;
+    for (const auto& l : labels) have += (have.empty() ? "" : ", ") + l;
+    throw InputError("rawlog " + path + ": no CObservationOdometry labelled '" + o.topic +
+                     "' (platform.odometry); odometry labels in it: " + (have.empty() ? "none" : have));
+  }
+  log.source = "CObservationOdometry of rawlog " + path;
 }
 
 }  // namespace laflector::sensors

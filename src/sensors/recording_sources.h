@@ -20,4 +20,17 @@ std::unique_ptr<ScanSource> openRawlog(const std::string& path, const SourceOpti
 /// An LCM log of laflector_lcm.scan_t events.
 std::unique_ptr<ScanSource> openLcmLog(const std::string& path, const SourceOptions& options);
 
+/// The .db3 files of a rosbag2 (checking metadata.yaml where there is one:
+/// compressed or non-sqlite bags are refused); throws InputError.
+std::vector<std::string> ros2DbFiles(const std::string& path);
+/// "file:<absolute path>?immutable=1" with URI escapes, for sqlite3_open_v2.
+std::string ros2SqliteUri(const std::string& path);
+
+struct OdometryReadOptions;
+struct OdometryLog;
+/// readOdometry() of a rosbag2 / an MRPT rawlog (CObservationOdometry whose
+/// sensorLabel is options.topic, any label when it is "odometry" or empty).
+void readRos2Odometry(const std::string& path, const OdometryReadOptions& options, OdometryLog& log);
+void readRawlogOdometry(const std::string& path, const OdometryReadOptions& options, OdometryLog& log);
+
 }  // namespace laflector::sensors

@@ -22,7 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string sqliteUri(const std::string& path) {
+}  // namespace
+
+std::string ros2SqliteUri(const std::string& path) {
   std::string uri = "file:";
   for (char c : fs::absolute(path).string()) {
     if (c == '%' || c == '?' || c == '#') {
@@ -37,6 +39,8 @@ std::string sqliteUri(const std::string& path) {
   return uri + "?immutable=1";
 }
 
+namespace {
+
 struct Db {
   std::string path;
   sqlite3* db = nullptr;
@@ -48,13 +52,13 @@ class Ros2BagSource : public ScanSource {
   Ros2BagSource(const std::string& path, const SourceOptions& options) : path_(path), hygiene_(options.clock) {
     skips_ = SkipCounter(path);
     skips_.setQuiet(options.quiet);
-    std::vector<std::string> files = dbFiles(path);
+    std::vector<std::string> files = ros2DbFiles(path);
     std::map<std::string, int64_t> counts;
     std::vector<std::string> scan_topics;
     for (const auto& f : files) {
       Db d;
       d.path = f;
-      if (sqlite3_open_v2(sqliteUri(f).c_str(), &d.db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
+      if (sqlite3_open_v2(ros2SqliteUri(f).c_str(), &d.db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
           SQLITE_OK) {
         const std::string msg = d.db ? sqlite3_errmsg(d.db) : "out of memory";
         sqlite3_close(d.db);
@@ -187,59 +191,6 @@ class Ros2BagSource : public ScanSource {
     dbs_.clear();
   }
 
-  /// The .db3 files of the bag, checking metadata.yaml where there is one.
-  static std::vector<std::string> dbFiles(const std::string& path) {
-    std::error_code ec;
-    fs::path dir = fs::is_directory(path, ec) ? fs::path(path) : fs::path(path).parent_path();
-    if (dir.empty()) dir = ".";
-    const fs::path meta = dir / "metadata.yaml";
-    std::vector<std::string> files;
-    if (fs::exists(meta, ec)) {
-      YAML::Node info;
-      try {
-        info = YAML::LoadFile(meta.string())["rosbag2_bagfile_information"];
-      } catch (const YAML::Exception& e) {
-        throw InputError(meta.string() + ": not valid YAML (" + e.what() + ")");
-      }
-      if (!info || !info.IsMap()) {
-        throw InputError(meta.string() + ": no 'rosbag2_bagfile_information' mapping");
-      }
-      try {
-        const std::string comp = info["compression_format"] ? info["compression_format"].as<std::string>() : "";
-        if (!comp.empty()) {
-          const std::string mode = info["compression_mode"] ? info["compression_mode"].as<std::string>() : "";
-          throw InputError(meta.string() + ": compressed rosbag2 (compression_format '" + comp + "', mode '" +
-                           mode + "') is not supported; decompress it first (ros2 bag decompress)");
-        }
-        const std::string storage =
-            info["storage_identifier"] ? info["storage_identifier"].as<std::string>() : "sqlite3";
-        if (storage != "sqlite3") {
-          throw InputError(meta.string() + ": storage '" + storage + "' is not supported (only sqlite3)");
-        }
-        if (info["relative_file_paths"]) {
-          for (const auto& n : info["relative_file_paths"]) files.push_back((dir / n.as<std::string>()).string());
-        }
-      } catch (const YAML::Exception& e) {
-        throw InputError(meta.string() + ": unexpected content (" + e.what() + ")");
-      }
-      if (!fs::is_directory(path, ec)) files = {path};
-    } else if (fs::is_directory(path, ec)) {
-      for (const auto& e : fs::directory_iterator(dir, ec)) {
-        if (e.path().extension() == ".db3") files.push_back(e.path().string());
-      }
-      std::sort(files.begin(), files.end());
-    } else {
-      files = {path};
-    }
-    if (files.empty()) throw InputError(path + ": the ROS 2 bag lists no .db3 files");
-    for (const auto& f : files) {
-      if (!fs::is_regular_file(f, ec)) {
-        throw InputError(f + ": missing (listed in " + meta.string() + ")");
-      }
-    }
-    return files;
-  }
-
   std::string path_;
   std::vector<Db> dbs_;
   std::set<std::string> selected_;
@@ -252,6 +203,59 @@ class Ros2BagSource : public ScanSource {
 };
 
 }  // namespace
+
+/// The .db3 files of the bag, checking metadata.yaml where there is one.
+std::vector<std::string> ros2DbFiles(const std::string& path) {
+  std::error_code ec;
+  fs::path dir = fs::is_directory(path, ec) ? fs::path(path) : fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  const fs::path meta = dir / "metadata.yaml";
+  std::vector<std::string> files;
+  if (fs::exists(meta, ec)) {
+    YAML::Node info;
+    try {
+      info = YAML::LoadFile(meta.string())["rosbag2_bagfile_information"];
+    } catch (const YAML::Exception& e) {
+      throw InputError(meta.string() + ": not valid YAML (" + e.what() + ")");
+    }
+    if (!info || !info.IsMap()) {
+      throw InputError(meta.string() + ": no 'rosbag2_bagfile_information' mapping");
+    }
+    try {
+      const std::string comp = info["compression_format"] ? info["compression_format"].as<std::string>() : "";
+      if (!comp.empty()) {
+        const std::string mode = info["compression_mode"] ? info["compression_mode"].as<std::string>() : "";
+        throw InputError(meta.string() + ": compressed rosbag2 (compression_format '" + comp + "', mode '" +
+                         mode + "') is not supported; decompress it first (ros2 bag decompress)");
+      }
+      const std::string storage =
+          info["storage_identifier"] ? info["storage_identifier"].as<std::string>() : "sqlite3";
+      if (storage != "sqlite3") {
+        throw InputError(meta.string() + ": storage '" + storage + "' is not supported (only sqlite3)");
+      }
+      if (info["relative_file_paths"]) {
+        for (const auto& n : info["relative_file_paths"]) files.push_back((dir / n.as<std::string>()).string());
+      }
+    } catch (const YAML::Exception& e) {
+      throw InputError(meta.string() + ": unexpected content (" + e.what() + ")");
+    }
+    if (!fs::is_directory(path, ec)) files = {path};
+  } else if (fs::is_directory(path, ec)) {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().extension() == ".db3") files.push_back(e.path().string());
+    }
+    std::sort(files.begin(), files.end());
+  } else {
+    files = {path};
+  }
+  if (files.empty()) throw InputError(path + ": the ROS 2 bag lists no .db3 files");
+  for (const auto& f : files) {
+    if (!fs::is_regular_file(f, ec)) {
+      throw InputError(f + ": missing (listed in " + meta.string() + ")");
+    }
+  }
+  return files;
+}
 
 std::unique_ptr<ScanSource> openRos2Bag(const std::string& path, const SourceOptions& options) {
   return std::make_unique<Ros2BagSource>(path, options);

@@ -10,4 +10,4 @@ laflector_add_test(hwdriver_source_test SOURCES hwdriver_source_test.cpp
 laflector_add_test(fuzz_corpus_test SOURCES fuzz_corpus_test.cpp DEPS laflector::sensors TIMEOUT 120)
 target_include_directories(fuzz_corpus_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 laflector_add_test(site_resolver_test SOURCES site_resolver_test.cpp DEPS laflector::sensors)
-laflector_add_test(odometry_test SOURCES odometry_test.cpp DEPS laflector::sensors lcm::lcm)
+laflector_add_test(odometry_test SOURCES odometry_test.cpp DEPS laflector::sensors lcm::lcm SQLite::SQLite3 mrpt::obs)

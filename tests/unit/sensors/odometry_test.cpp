@@ -6,11 +6,18 @@
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
+#include <mrpt/io/CFileGZOutputStream.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/serialization/CArchive.h>
+#include <sqlite3.h>
+
+#include <fstream>
 
 #include "common/error.h"
 #include "recording_fixtures.h"
 #include "sensors/lcm_odometry_codec.h"
 #include "sensors/lcm_scan_codec.h"
+#include "sensors/ros_laser_scan.h"
 #include "sensors/odometry.h"
 #include "sensors/ros1_bag_writer.h"
 #include "testing/test_util.h"
@@ -232,6 +239,87 @@ TEST_F(OdometryFiles, LcmLogOdometryChannel) {
   EXPECT_NEAR(log.samples[9].T_odom_base.x, 0.9, 1e-12);
   EXPECT_EQ(log.skips.count("malformed LCM event"), 1);
   o.topic = "ODOM";
+  EXPECT_THROW(readOdometry(path, o), InputError);
+}
+
+TEST_F(OdometryFiles, Ros2BagOdometryStaticTransformsAndScanFrames) {
+  const std::string dir = dir_ + "/ros2";
+  std::filesystem::create_directories(dir);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/bag_0.db3").c_str(), &db), SQLITE_OK);
+  const char* schema =
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL,"
+      " serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);"
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL,"
+      " timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
+      "INSERT INTO topics VALUES(1, '/scan', 'sensor_msgs/msg/LaserScan', 'cdr', '');"
+      "INSERT INTO topics VALUES(2, '/odom', 'nav_msgs/msg/Odometry', 'cdr', '');"
+      "INSERT INTO topics VALUES(3, '/tf_static', 'tf2_msgs/msg/TFMessage', 'cdr', '');";
+  ASSERT_EQ(sqlite3_exec(db, schema, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "INSERT INTO messages(topic_id, timestamp, data) VALUES(?, ?, ?)", -1, &st, nullptr);
+  auto put = [&](int64_t topic, int64_t t, const std::vector<uint8_t>& data) {
+    sqlite3_bind_int64(st, 1, topic);
+    sqlite3_bind_int64(st, 2, t);
+    sqlite3_bind_blob(st, 3, data.data(), static_cast<int>(data.size()), SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_reset(st);
+  };
+  put(3, 5, encodeCdrTf({{5, "base_link", "laser", geometry::Pose2(0.2, -0.1, 0.5)}}));
+  for (int k = 0; k < 12; ++k) {
+    const int64_t t = 3000000000LL + k * 20000000LL;
+    put(2, t + 1000, encodeCdrOdometry(sample(t, 0.02 * k, 0.01 * k, -0.03 * k)));
+    if (k % 4 == 0) put(1, t, encodeCdrLaserScan(fixtures::makeScan("scan", t, k), "laser"));
+  }
+  put(2, 9, {0, 1, 0, 0, 7});  // a cut message: counted
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  std::ofstream(dir + "/metadata.yaml") << "rosbag2_bagfile_information:\n  version: 6\n  storage_identifier: sqlite3\n"
+                                           "  relative_file_paths:\n  - bag_0.db3\n";
+  OdometryReadOptions o;
+  o.topic = "/odom";
+  o.quiet = true;
+  const OdometryLog log = readOdometry(dir, o);
+  ASSERT_EQ(log.samples.size(), 12u);
+  EXPECT_NEAR(log.samples[5].T_odom_base.y, 0.05, 1e-12);
+  EXPECT_NEAR(log.samples[5].T_odom_base.yaw, -0.15, 1e-12);
+  EXPECT_EQ(log.samples[5].child_frame_id, "base_link");
+  EXPECT_EQ(log.samples[5].record_stamp_ns, log.samples[5].header_stamp_ns + 1000);
+  EXPECT_EQ(log.skips.count("malformed message"), 1);
+  ASSERT_EQ(log.static_transforms.size(), 1u);
+  EXPECT_NEAR(log.static_transforms[0].T_parent_child.yaw, 0.5, 1e-12);
+  ASSERT_EQ(log.scan_frames.size(), 1u);
+  EXPECT_EQ(log.scan_frames[0].second, "laser");
+  o.topic = "/wheels";
+  EXPECT_THROW(readOdometry(dir, o), InputError);
+}
+
+TEST_F(OdometryFiles, RawlogCObservationOdometry) {
+  const std::string path = dir_ + "/robot.rawlog";
+  {
+    mrpt::io::CFileGZOutputStream f(path);
+    auto arch = mrpt::serialization::archiveFrom(f);
+    for (int k = 0; k < 10; ++k) {
+      auto o = mrpt::obs::CObservationOdometry::Create();
+      o->sensorLabel = "ODOMETRY";
+      // MRPT clock: 100 ns ticks since 1601 (2020-01-01 + k * 0.1 s here).
+      o->timestamp = mrpt::Clock::time_point(mrpt::Clock::duration(132223104000000000LL + k * 1000000LL));
+      o->odometry = mrpt::poses::CPose2D(0.1 * k, 0.0, 0.02 * k);
+      o->hasVelocities = true;
+      o->velocityLocal = mrpt::math::TTwist2D(1.0, 0.0, 0.2);
+      arch << *o;
+    }
+  }
+  OdometryReadOptions o;
+  o.topic = "ODOMETRY";
+  o.quiet = true;
+  const OdometryLog log = readOdometry(path, o);
+  ASSERT_EQ(log.samples.size(), 10u);
+  EXPECT_NEAR(log.samples[4].T_odom_base.x, 0.4, 1e-12);
+  EXPECT_NEAR(log.samples[4].T_odom_base.yaw, 0.08, 1e-12);
+  EXPECT_DOUBLE_EQ(log.samples[4].vx_mps, 1.0);
+  EXPECT_EQ(log.samples[1].stamp_ns - log.samples[0].stamp_ns, 100000000);
+  o.topic = "WHEELS";
   EXPECT_THROW(readOdometry(path, o), InputError);
 }
 

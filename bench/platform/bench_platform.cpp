@@ -1,0 +1,132 @@
+// Ego-motion and localization on the simulated robot (laflector-sim
+// --scenario robot, runs 1-5): platform pose error against the truth and
+// CPU time per scan (median, p99), for every way the pose can be had.
+//   build/bench/bench_platform [--runs 1-5] [--duration S]
+// CPU time is the thread's (CLOCK_THREAD_CPUTIME_ID), so a loaded machine
+// stretches wall time but hardly these figures.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "platform/map_localizer.h"
+#include "platform/platform_poses.h"
+#include "platform/pose_eval.h"
+#include "sim/simulate.h"
+
+namespace {
+
+using namespace laflector;
+
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+struct Variant {
+  std::string name;
+  bool odometry;  ///< uses the wheel odometry
+  std::function<std::unique_ptr<platform::PoseProvider>(const sim::SimOutput&, const mapping::StaticMap&,
+                                                          std::unique_ptr<platform::OdometryPoseProvider>)>
+      make;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int run0 = 1, run1 = 5;
+  double duration = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--runs")) std::sscanf(argv[i + 1], "%d-%d", &run0, &run1);
+    if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
+  }
+  const std::vector<Variant> variants = {
+      {"odometry (interpolated)", true,
+       [](const sim::SimOutput&, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider> o)
+           -> std::unique_ptr<platform::PoseProvider> { return o; }},
+      {"scan matching + odometry prior", true,
+       [](const sim::SimOutput& s, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider> o)
+           -> std::unique_ptr<platform::PoseProvider> {
+         return std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+                                                                     s.scenario.platform.poseAt(0), std::move(o));
+       }},
+      {"scan matching alone", false,
+       [](const sim::SimOutput& s, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider>)
+           -> std::unique_ptr<platform::PoseProvider> {
+         return std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+                                                                     s.scenario.platform.poseAt(0), nullptr);
+       }},
+      {"map + odometry", true,
+       [](const sim::SimOutput& s, const mapping::StaticMap& m, std::unique_ptr<platform::OdometryPoseProvider> o)
+           -> std::unique_ptr<platform::PoseProvider> {
+         return std::make_unique<platform::MapLocalizationProvider>(m, platform::MapLocalizationOptions{},
+                                                                    s.scenario.platform.poseAt(0), std::move(o));
+       }},
+      {"map, unknown start, no odometry", false,
+       [](const sim::SimOutput& s, const mapping::StaticMap& m, std::unique_ptr<platform::OdometryPoseProvider>)
+           -> std::unique_ptr<platform::PoseProvider> {
+         return std::make_unique<platform::MapLocalizationProvider>(
+             m, platform::MapLocalizationOptions{}, std::nullopt,
+             std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+                                                                  s.scenario.platform.poseAt(0), nullptr));
+       }},
+  };
+  std::printf("| run | pose from | scans | median m | median deg | p95 m | max m | CPU ms/scan median | p99 |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (int run = run0; run <= run1; ++run) {
+    const sim::Scenario sc = sim::makeScenario("robot", run);
+    sim::SimOptions so;
+    so.duration_s = duration;
+    const sim::SimOutput out = sim::simulate(sc, so);
+    const mapping::StaticMap map = sim::worldMap(sc);
+    std::vector<platform::StampedPose> truth;
+    for (const auto& t : out.platform_truth) truth.push_back({static_cast<double>(t.stamp_ns) * 1e-9, t.pose});
+    std::vector<geometry::Pose2> mounts;
+    for (const auto& s : out.site.sensors) mounts.push_back(s.poseOrIdentity());
+    for (const auto& v : variants) {
+      auto odo = std::make_unique<platform::OdometryPoseProvider>(platform::OdometryInterpolationOptions{},
+                                                                  sc.platform.poseAt(0), "sim odometry");
+      for (const auto& o : out.odometry) {
+        sensors::OdometrySample s;
+        s.stamp_ns = s.header_stamp_ns = o.stamp_ns;
+        s.T_odom_base = o.pose;
+        s.vx_mps = o.v_mps;
+        s.wz_radps = o.w_radps;
+        odo->addOdometry(s);
+      }
+      platform::PlatformPoser poser(mounts, v.make(out, map, std::move(odo)));
+      std::vector<platform::StampedPose> est;
+      std::vector<double> cpu;
+      for (const auto& scan : out.scans) {
+        const int s = [&] {
+          for (std::size_t i = 0; i < out.site.sensors.size(); ++i)
+            if (out.site.sensors[i].name == scan.sensor) return static_cast<int>(i);
+          return -1;
+        }();
+        const double c0 = cpuMs();
+        const auto T = poser.place(s, scan);
+        cpu.push_back(cpuMs() - c0);
+        if (T) est.push_back({static_cast<double>(scan.stamp_ns) * 1e-9, poser.last().T_site_platform});
+      }
+      const platform::PoseErrors e = platform::poseErrors(est, truth);
+      std::printf("| %d | %s | %d/%zu | %.3f | %.2f | %.3f | %.3f | %.2f | %.2f |\n", run, v.name.c_str(), e.compared,
+                  out.scans.size(), e.median_m, e.median_deg, e.p95_m, e.max_m, quantile(cpu, 0.5),
+                  quantile(cpu, 0.99));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
