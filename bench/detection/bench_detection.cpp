@@ -1,8 +1,11 @@
 // Extraction throughput of the per-sensor pipeline (background classification
 // and learning, clustering, heuristic classification) in scans per second on
 // one core, for 512-, 768- and 1440-beam scans of a room with three people
-// walking; and the per-scan time of every person detector (BM_Detector/<name>).
-// Run: build/bin/bench_detection
+// walking (BM_Pipeline, BM_PipelineFrozenBackground) and for real 768-beam
+// recordings of ../shared/data learning online (BM_PipelineRecording, skipped
+// without them); and the per-scan time of every person detector
+// (BM_Detector/<name>).
+// Run: taskset -c 1 build/bin/bench_detection --benchmark_filter=BM_Pipeline.*768
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -10,6 +13,8 @@
 
 #include "detection/detection_pipeline.h"
 #include "detection/synthetic_scene.h"
+#include "sensors/scan_source.h"
+#include "testing/test_util.h"
 
 namespace {
 
@@ -79,6 +84,45 @@ void BM_PipelineFrozenBackground(benchmark::State& state) {
 BENCHMARK(BM_Pipeline)->Arg(512)->Arg(768)->Arg(1440)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PipelineFrozenBackground)->Arg(512)->Arg(768)->Arg(1440)->Unit(benchmark::kMicrosecond);
 
+/// A real recording (768 beams, 270 deg, 7.5 Hz, people walking), learning
+/// online from its first scan as laflector-tracker does, cycled with stamps
+/// that keep increasing (the model sees one long recording).
+void BM_PipelineRecording(benchmark::State& state, const std::string& file) {
+  const std::string path = testing::dataFile(file);
+  if (path.empty()) {
+    state.SkipWithError(("recording not found: ../shared/data/" + file).c_str());
+    return;
+  }
+  sensors::SourceOptions so;
+  so.quiet = true;
+  std::vector<sensors::Scan> scans = sensors::readAllScans(path, so);
+  if (scans.empty()) {
+    state.SkipWithError("no scans");
+    return;
+  }
+  detection::DetectionPipeline pipe("bench", site::MountHeight::kLeg, {});
+  const int64_t period = scans.back().stamp_ns - scans.front().stamp_ns + 133'000'000;
+  int64_t offset = 0;
+  std::size_t k = 0, detections = 0;
+  for (auto _ : state) {
+    if (k == scans.size()) {
+      k = 0;
+      offset += period;
+    }
+    sensors::Scan& scan = scans[k++];
+    const int64_t stamp = scan.stamp_ns;
+    scan.stamp_ns += offset;
+    const auto d = pipe.process(scan);
+    scan.stamp_ns = stamp;
+    detections += d.detections.size();
+    benchmark::DoNotOptimize(d);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["beams"] = static_cast<double>(scans.front().size());
+  state.counters["detections_per_scan"] =
+      benchmark::Counter(static_cast<double>(detections) / std::max<int64_t>(1, state.iterations()));
+}
+
 /// Per-scan detection time of each person detector (makePersonDetector names,
 /// so a newly registered detector is measured too) on 541-beam 270 deg scans
 /// (the two-laser recording's sensor), three people in the room: without a
@@ -112,6 +156,10 @@ void BM_Detector(benchmark::State& state, const std::string& name, bool backgrou
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (const char* file : {"ros1/stationary_populated_1.bag", "ros1/stationary_populated_3.bag"})
+    benchmark::RegisterBenchmark((std::string("BM_PipelineRecording/") + file + "/768").c_str(),
+                                 [file](benchmark::State& st) { BM_PipelineRecording(st, file); })
+        ->Unit(benchmark::kMicrosecond);
   for (const std::string& name : detection::personDetectorNames())
     for (bool background : {false, true})
       benchmark::RegisterBenchmark(("BM_Detector/" + name + (background ? "/background" : "/no_background")).c_str(),

@@ -48,10 +48,19 @@ void computeClusterStats(Cluster& c, double sigma_floor_m) {
                  Eigen::Matrix2d::Identity() * sigma_floor_m * sigma_floor_m;
 }
 
-std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<uint8_t>& moving,
-                                 const ClusterOptions& o) {
-  std::vector<Cluster> out;
-  Cluster cur;
+void clusterPoints(const sensors::Scan& scan, const std::vector<int>& beams, const std::vector<Eigen::Vector2d>& points,
+                   const ClusterOptions& o, std::vector<Cluster>& out, std::vector<Cluster>& spare) {
+  for (Cluster& c : out) spare.push_back(std::move(c));
+  out.clear();
+  auto fresh = [&]() {
+    if (spare.empty()) return Cluster();
+    Cluster c = std::move(spare.back());
+    spare.pop_back();
+    c.beams.clear();
+    c.points.clear();
+    return c;  // every other field is set by computeClusterStats
+  };
+  Cluster cur = fresh();
   int last = -1;  // beam of the last point in cur
   Eigen::Vector2d last_p(0, 0);
   double last_r = 0.0;
@@ -59,26 +68,44 @@ std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<ui
     if (static_cast<int>(cur.points.size()) >= o.min_points) {
       computeClusterStats(cur, o.sigma_floor_m);
       out.push_back(std::move(cur));
+      cur = fresh();
+    } else {
+      cur.beams.clear();
+      cur.points.clear();
     }
-    cur = Cluster();
   };
-  const std::size_t n = std::min(scan.size(), moving.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!moving[i] || !scan.isReturn(i)) continue;
-    const double r = scan.ranges_m[i];
-    const Eigen::Vector2d p = scan.point(i);
+  const std::size_t n = std::min(beams.size(), points.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = beams[k];
+    const double r = scan.ranges_m[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d& p = points[k];
     if (last >= 0) {
-      const int skipped = static_cast<int>(i) - last - 1;
+      const int skipped = i - last - 1;
       const double split = splitDistance(o, 0.5 * (r + last_r), scan.angle_increment_rad, skipped);
       if (skipped > o.max_gap_beams || (p - last_p).norm() > split) flush();
     }
-    cur.beams.push_back(static_cast<int>(i));
+    cur.beams.push_back(i);
     cur.points.push_back(p);
-    last = static_cast<int>(i);
+    last = i;
     last_p = p;
     last_r = r;
   }
   flush();
+  spare.push_back(std::move(cur));
+}
+
+std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<uint8_t>& moving,
+                                 const ClusterOptions& o) {
+  std::vector<int> beams;
+  std::vector<Eigen::Vector2d> points;
+  const std::size_t n = std::min(scan.size(), moving.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!moving[i] || !scan.isReturn(i)) continue;
+    beams.push_back(static_cast<int>(i));
+    points.push_back(scan.point(i));
+  }
+  std::vector<Cluster> out, spare;
+  clusterPoints(scan, beams, points, o, out, spare);
   return out;
 }
 

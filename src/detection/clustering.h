@@ -54,6 +54,14 @@ double splitDistance(const ClusterOptions& o, double range_m, double angle_incre
 std::vector<Cluster> clusterScan(const sensors::Scan& scan, const std::vector<uint8_t>& moving,
                                  const ClusterOptions& options);
 
+/// clusterScan's work on the returns already picked: `beams` (increasing)
+/// and their points in the sensor frame (as scan.point() gives them).
+/// Writes `out`; clusters no longer needed go to `spare`, and new ones are
+/// taken from it, so that a caller that keeps both allocates nothing once
+/// they have grown.
+void clusterPoints(const sensors::Scan& scan, const std::vector<int>& beams, const std::vector<Eigen::Vector2d>& points,
+                   const ClusterOptions& options, std::vector<Cluster>& out, std::vector<Cluster>& spare);
+
 /// Clusters of every valid return of one scan (no background): what a
 /// DetectionPipeline with use_background false hands its detector.
 std::vector<Cluster> clusterAllReturns(const sensors::Scan& scan, const ClusterOptions& options = {});

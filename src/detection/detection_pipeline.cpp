@@ -183,8 +183,24 @@ void DetectionPipeline::setEvidence(const mapping::EvidenceGrid* grid, const geo
   T_evidence_sensor_ = T_site_sensor;
 }
 
+void DetectionPipeline::refreshDirections(const sensors::Scan& scan) {
+  const std::size_t n = scan.size();
+  if (cos_.size() == n && dir_angle_min_rad_ == scan.angle_min_rad && dir_increment_rad_ == scan.angle_increment_rad)
+    return;
+  cos_.resize(n);
+  sin_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = scan.angle(i);  // as scan.point() computes it: the same values
+    cos_[i] = std::cos(a);
+    sin_[i] = std::sin(a);
+  }
+  dir_angle_min_rad_ = scan.angle_min_rad;
+  dir_increment_rad_ = scan.angle_increment_rad;
+}
+
 SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
   const std::size_t n = scan.size();
+  refreshDirections(scan);
   moving_.assign(n, 0);
   moving_beams_.clear();
   moving_points_.clear();
@@ -232,12 +248,13 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
       states_[i] = mapping::BeamState::kBackground;  // at the range limit: flicker, not a person
       continue;
     }
-    if (evidence_ && !(reference_ && off_ref_[i]) && evidence_->isStatic(T_evidence_sensor_ * scan.point(i))) {
+    const Eigen::Vector2d p = point(scan, i);
+    if (evidence_ && !(reference_ && off_ref_[i]) && evidence_->isStatic(T_evidence_sensor_ * p)) {
       states_[i] = mapping::BeamState::kBackground;  // a surface that is always there
       continue;
     }
     if (map_ && !(reference_ && off_ref_[i])) {
-      const Eigen::Vector2d p_site = T_site_sensor_ * scan.point(i);
+      const Eigen::Vector2d p_site = T_site_sensor_ * p;
       if (map_->isStatic(p_site) || (options_.map_require_free && map_->stateAt(p_site) != mapping::CellState::kFree)) {
         states_[i] = mapping::BeamState::kBackground;
         continue;
@@ -245,9 +262,9 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
     }
     moving_[i] = 1;
     moving_beams_.push_back(static_cast<int>(i));
-    moving_points_.push_back(scan.point(i));
+    moving_points_.push_back(p);
   }
-  clusters_ = clusterScan(scan, moving_, options_.cluster);
+  clusterPoints(scan, moving_beams_, moving_points_, options_.cluster, clusters_, spare_clusters_);
   DetectorContext ctx;
   ctx.scan = &scan;
   ctx.mount = mount_;

@@ -164,6 +164,16 @@ class DetectionPipeline {
   std::vector<int> moving_beams_;
   std::vector<Eigen::Vector2d> moving_points_;
   std::vector<Cluster> clusters_;
+  std::vector<Cluster> spare_clusters_;  ///< buffers reused by the next scan's clusters
+  /// cos and sin of every beam's angle for the geometry of the last scan
+  /// (scan.point() without trigonometry per beam and scan).
+  void refreshDirections(const sensors::Scan& scan);
+  Eigen::Vector2d point(const sensors::Scan& scan, std::size_t i) const {
+    const double r = scan.ranges_m[i];
+    return {r * cos_[i], r * sin_[i]};
+  }
+  std::vector<double> cos_, sin_;
+  float dir_angle_min_rad_ = 0.0f, dir_increment_rad_ = 0.0f;
 };
 
 }  // namespace laflector::detection

@@ -5,6 +5,11 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <utility>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
@@ -72,8 +77,13 @@ void BackgroundModel::init(const sensors::Scan& scan) {
   angle_min_rad_ = scan.angle_min_rad;
   angle_increment_rad_ = scan.angle_increment_rad;
   range_max_m_ = scan.range_max_m;
-  modes_.assign(beams_, {});
-  for (auto& m : modes_) m.reserve(static_cast<std::size_t>(options_.modes_per_beam));
+  cap_ = static_cast<std::size_t>(options_.modes_per_beam);
+  store_.assign(beams_ * cap_, RangeMode{});
+  tol_.assign(beams_ * cap_, 0.0);
+  pending_.assign(beams_, {0u, 0u});
+  pending_var_.assign(beams_, 0.0);
+  dirty_.assign(beams_, 0u);
+  count_.assign(beams_, 0);
   limit_m_.assign(beams_, kNaN);
   had_return_.assign(beams_, 1);
 }
@@ -81,6 +91,24 @@ void BackgroundModel::init(const sensors::Scan& scan) {
 double BackgroundModel::tolerance(const RangeMode& m, double r) const {
   return std::max({options_.match_min_m, options_.match_rel * r,
                    options_.match_sigmas * static_cast<double>(m.sigma_m)});
+}
+
+/// What one scan's learning step needs per beam, computed once per scan.
+struct BackgroundModel::Step {
+  double dt_s, beta;
+  float dt_f;    ///< static_cast<float>(dt_s)
+  float keep_f;  ///< static_cast<float>(1 - beta): presence kept on a miss
+};
+
+inline double BackgroundModel::modeTolerance(const RangeMode& m) const {
+  // tolerance(m, m.range_m): the max of three finite values (order-free).
+  return std::max(std::max(options_.match_min_m, options_.match_rel * static_cast<double>(m.range_m)),
+                  options_.match_sigmas * static_cast<double>(m.sigma_m));
+}
+
+void BackgroundModel::setMode(std::size_t i, std::size_t k, const RangeMode& m) {
+  beamModes(i)[k] = m;
+  tol_[i * cap_ + k] = modeTolerance(m);
 }
 
 void BackgroundModel::update(const sensors::Scan& scan) {
@@ -100,128 +128,239 @@ void BackgroundModel::update(const sensors::Scan& scan) {
   last_stamp_ns_ = std::max(last_stamp_ns_, scan.stamp_ns);
   ++scans_;
   learnt_s_ += dt_s;
-  const double beta = 1.0 - std::exp(-dt_s / options_.presence_tau_s);
+  Step step;
+  step.dt_s = dt_s;
+  step.beta = 1.0 - std::exp(-dt_s / options_.presence_tau_s);
+  step.dt_f = static_cast<float>(dt_s);
+  step.keep_f = static_cast<float>(1.0 - step.beta);
+  const float* ranges = scan.ranges_m.data();
+  const float rmin = scan.range_min_m, rmax = scan.range_max_m;
+  pending_n_ = 0;
+  dirty_n_ = 0;
+  const double a = options_.mean_alpha;
   for (std::size_t i = 0; i < beams_; ++i) {
-    const float r = scan.ranges_m[i];
-    const bool has_return = scan.isReturn(i);
-    updateBeam(i, r, has_return, dt_s, beta);
+    const float r = ranges[i];
+    // classifyBeam(r, ...) == kReturn: finite, > 0 and in [range_min, range_max] (false for NaN).
+    const bool has_return = (r > 0.0f) & (r < kInf) & (r >= rmin) & (r <= rmax);
+    // Most beams, most of the time: one surface, background, and the return
+    // on it. updateBeam does exactly this then (the hit; nothing to forget,
+    // as miss_s is 0 after a hit; nothing to promote), without the call.
+    RangeMode& m = beamModes(i)[0];
+    if (count_[i] == 1 && has_return && m.background && !m.noReturn() &&
+        std::abs(static_cast<double>(r) - static_cast<double>(m.range_m)) <= tol_[i * cap_]) {
+      m.presence += static_cast<float>(step.beta * (1.0 - m.presence));
+      m.seen_s += step.dt_f;
+      m.miss_s = 0.0f;
+      const double d = static_cast<double>(r) - m.range_m;
+      m.range_m += static_cast<float>(a * d);
+      pending_[pending_n_] = {static_cast<uint32_t>(i), 0u};
+      pending_var_[pending_n_++] = (1.0 - a) * (m.sigma_m * m.sigma_m + a * d * d);
+      had_return_[i] = 1;
+      continue;
+    }
+    // Open space seen as open space: the hit alone (no range, no limit change).
+    if (count_[i] == 1 && !has_return && m.background && m.noReturn()) {
+      m.presence += static_cast<float>(step.beta * (1.0 - m.presence));
+      m.seen_s += step.dt_f;
+      m.miss_s = 0.0f;
+      had_return_[i] = 0;
+      continue;
+    }
+    updateBeam(i, r, has_return, step);
     had_return_[i] = has_return ? 1 : 0;
   }
-  refreshLimits();
+  // The spreads of the background surfaces hit, all square roots at once
+  // (they are independent), then the limits of the beams that changed.
+  double* var = pending_var_.data();
+  const std::size_t np = pending_n_;
+  std::size_t p = 0;
+#ifdef __SSE2__
+  for (; p + 2 <= np; p += 2) _mm_storeu_pd(var + p, _mm_sqrt_pd(_mm_loadu_pd(var + p)));
+#endif
+  for (; p < np; ++p) var[p] = std::sqrt(var[p]);
+  const double sigma_min = options_.sigma_min_m;
+  for (p = 0; p < np; ++p) {
+    const auto [i, k] = pending_[p];
+    RangeMode& m = beamModes(i)[k];
+    m.sigma_m = static_cast<float>(std::max(sigma_min, var[p]));
+    const double t = modeTolerance(m);
+    tol_[i * cap_ + k] = t;
+    // beamLimit(i); for the one-surface beam, directly.
+    limit_m_[i] = count_[i] == 1 ? static_cast<float>(m.range_m - t) : beamLimit(i);
+  }
+  for (std::size_t q = 0; q < dirty_n_; ++q) limit_m_[dirty_[q]] = beamLimit(dirty_[q]);
 }
 
-void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, double dt_s, double beta) {
-  auto& modes = modes_[i];
+void BackgroundModel::resolvePending(std::size_t beam) {
+  // Only the latest two entries can be the beam's (they are in beam order).
+  for (std::size_t p = pending_n_; p-- > 0 && p + 2 >= pending_n_;) {
+    if (pending_[p].first != beam) continue;
+    RangeMode& m = beamModes(beam)[pending_[p].second];
+    m.sigma_m = static_cast<float>(std::max(options_.sigma_min_m, std::sqrt(pending_var_[p])));
+    tol_[beam * cap_ + pending_[p].second] = modeTolerance(m);
+    // The entry stays: the batch computes the same value again.
+  }
+}
+
+// Every value below is computed with the same operations in the same order
+// as before the flat layout (issue 16), only at other times where nothing in
+// between reads it (a background surface's spread is read again by its
+// beam's limit and its neighbours' flicker test, both after it is set): the
+// learnt model, and so every tracking figure, is bit for bit the same
+// (extraction_digest_test).
+void BackgroundModel::updateBeam(std::size_t i, float r, bool has_return, const Step& step) {
+  RangeMode* const modes = beamModes(i);
+  double* const tols = tol_.data() + i * cap_;
+  std::size_t n = count_[i];
+  const double rd = static_cast<double>(r);
 
   // The best matching mode.
   int match = -1;
-  double best = 1e30;
-  for (std::size_t k = 0; k < modes.size(); ++k) {
-    const RangeMode& m = modes[k];
-    if (!has_return) {
-      if (m.noReturn()) match = static_cast<int>(k);
-      continue;
-    }
-    if (m.noReturn()) continue;
-    const double d = std::abs(static_cast<double>(r) - m.range_m);
-    if (d <= tolerance(m, m.range_m) && d < best) {
-      best = d;
-      match = static_cast<int>(k);
+  if (!has_return) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (modes[k].noReturn()) match = static_cast<int>(k);
+  } else {
+    double best = 1e30;
+    for (std::size_t k = 0; k < n; ++k) {
+      const RangeMode& m = modes[k];
+      if (m.noReturn()) continue;
+      const double d = std::abs(rd - static_cast<double>(m.range_m));
+      if (d <= tols[k] && d < best) {
+        best = d;
+        match = static_cast<int>(k);
+      }
     }
   }
 
-  for (std::size_t k = 0; k < modes.size(); ++k) {
+  const double forget_s = options_.forget_after_s, reset_s = options_.candidate_reset_s;
+  bool forget = false;  // some background mode is due to be forgotten
+  bool dirty = false;   // the set of background surfaces changed
+  double hit_var = -1.0;  // >= 0: the background surface hit, its variance (spread set later)
+  for (std::size_t k = 0; k < n; ++k) {
     RangeMode& m = modes[k];
-    bool hit = static_cast<int>(k) == match;
-    bool miss = false;
-    if (!hit) {
-      if (m.noReturn()) {
-        miss = false;  // a return in front of open space says nothing about it
-      } else if (!has_return) {
-        miss = true;
-      } else {
-        miss = static_cast<double>(r) > m.range_m + tolerance(m, m.range_m);  // seen behind it
-      }
-    }
-    if (hit) {
-      m.presence += static_cast<float>(beta * (1.0 - m.presence));
-      m.seen_s += static_cast<float>(dt_s);
+    if (static_cast<int>(k) == match) {
+      m.presence += static_cast<float>(step.beta * (1.0 - m.presence));
+      m.seen_s += step.dt_f;
       m.miss_s = 0.0f;
-      if (!m.noReturn() && !m.background && !had_return_[i]) ++m.flips;  // only candidates count
       if (!m.noReturn()) {
+        if (!m.background && !had_return_[i]) ++m.flips;  // only candidates count
         const double a = options_.mean_alpha;
-        const double d = static_cast<double>(r) - m.range_m;
+        const double d = rd - m.range_m;
         m.range_m += static_cast<float>(a * d);
         const double var = (1.0 - a) * (m.sigma_m * m.sigma_m + a * d * d);
-        m.sigma_m = static_cast<float>(std::max(options_.sigma_min_m, std::sqrt(var)));
+        if (m.background) {
+          hit_var = var;
+        } else {
+          m.sigma_m = static_cast<float>(std::max(options_.sigma_min_m, std::sqrt(var)));
+          tols[k] = modeTolerance(m);
+        }
       }
-    } else if (miss) {
-      m.presence *= static_cast<float>(1.0 - beta);
-      m.miss_s += static_cast<float>(dt_s);
-      if (!m.background && m.miss_s >= options_.candidate_reset_s) {
+    } else if (!m.noReturn() && (!has_return || rd > m.range_m + tols[k])) {
+      // Contradicted: no return, or one seen behind it (a return in front of
+      // a surface, or of open space, says nothing about it).
+      m.presence *= step.keep_f;
+      m.miss_s += step.dt_f;
+      if (!m.background && m.miss_s >= reset_s) {
         m.seen_s = 0.0f;
         m.flips = 0;
       }
     }
+    forget = forget || (m.background && m.miss_s >= forget_s);
   }
 
   if (match < 0) {
     RangeMode fresh;
     fresh.range_m = has_return ? r : kInf;
     fresh.sigma_m = static_cast<float>(options_.sigma_init_m);
-    fresh.presence = static_cast<float>(beta);
-    fresh.seen_s = static_cast<float>(dt_s);
-    if (modes.size() < static_cast<std::size_t>(options_.modes_per_beam)) {
-      modes.push_back(fresh);
+    fresh.presence = static_cast<float>(step.beta);
+    fresh.seen_s = step.dt_f;
+    if (n < cap_) {
+      setMode(i, n++, fresh);
     } else {
       // Replace the weakest candidate; a background surface only when it is
       // already contradicted (being occluded is no reason to forget it).
       int victim = -1;
-      for (std::size_t k = 0; k < modes.size(); ++k) {
+      for (std::size_t k = 0; k < n; ++k) {
         const RangeMode& m = modes[k];
         if (m.background) continue;
         if (victim < 0 || m.presence < modes[static_cast<std::size_t>(victim)].presence) victim = static_cast<int>(k);
       }
       if (victim < 0) {
         float worst = 0.0f;
-        for (std::size_t k = 0; k < modes.size(); ++k) {
+        for (std::size_t k = 0; k < n; ++k) {
           if (modes[k].miss_s > worst) {
             worst = modes[k].miss_s;
             victim = static_cast<int>(k);
           }
         }
       }
-      if (victim >= 0) modes[static_cast<std::size_t>(victim)] = fresh;
+      if (victim >= 0) {
+        dirty = dirty || modes[static_cast<std::size_t>(victim)].background;
+        setMode(i, static_cast<std::size_t>(victim), fresh);
+      }
     }
   }
 
-  // Forget contradicted background; promote candidates.
-  modes.erase(std::remove_if(modes.begin(), modes.end(),
-                             [&](const RangeMode& m) {
-                               return m.background && m.miss_s >= options_.forget_after_s;
-                             }),
-              modes.end());
-  for (RangeMode& m : modes) {
+  // Forget contradicted background (order kept); promote candidates.
+  if (forget) {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (modes[k].background && modes[k].miss_s >= forget_s) {
+        dirty = true;
+        continue;
+      }
+      if (static_cast<int>(k) == match) match = static_cast<int>(kept);
+      modes[kept] = modes[k];
+      tols[kept] = tols[k];
+      ++kept;
+    }
+    n = kept;
+  }
+  count_[i] = static_cast<uint8_t>(n);
+  const double absorb_s = options_.absorb_after_s, reveal = options_.reveal_presence;
+  const int flicker_flips = options_.flicker_flips;
+  for (std::size_t k = 0; k < n; ++k) {
+    RangeMode& m = modes[k];
     if (m.background) continue;
-    if (m.seen_s >= options_.absorb_after_s) {
+    if (m.seen_s >= absorb_s) {
       m.background = true;
+      dirty = true;
       continue;
     }
-    if (m.presence >= options_.reveal_presence) {
+    if (m.presence >= reveal) {
       bool behind = false;  // any background surface behind this one?
-      for (const RangeMode& b : modes) {
-        if (!b.background || &b == &m) continue;
-        if (m.noReturn()) continue;
-        if (b.noReturn() || b.range_m > m.range_m + tolerance(m, m.range_m)) behind = true;
+      if (!m.noReturn()) {
+        for (std::size_t j = 0; j < n; ++j) {
+          const RangeMode& b = modes[j];
+          if (!b.background || j == k) continue;
+          if (b.noReturn() || b.range_m > m.range_m + tols[k]) behind = true;
+        }
       }
-      if (!behind) m.background = true;
+      if (!behind) {
+        m.background = true;
+        dirty = true;
+      }
     }
-    if (!m.background && !m.noReturn() && options_.flicker_flips > 0 && m.flips >= options_.flicker_flips) {
+    if (!m.background && !m.noReturn() && flicker_flips > 0 && m.flips >= flicker_flips) {
       bool surface_behind = false;  // only open space behind it?
-      for (const RangeMode& b : modes)
-        if (b.background && !b.noReturn() && b.range_m > m.range_m + tolerance(m, m.range_m)) surface_behind = true;
-      if (!surface_behind && continuesBackground(i, m)) m.background = true;
+      for (std::size_t j = 0; j < n; ++j) {
+        const RangeMode& b = modes[j];
+        if (b.background && !b.noReturn() && b.range_m > m.range_m + tols[k]) surface_behind = true;
+      }
+      if (!surface_behind) {
+        if (i > 0) resolvePending(i - 1);  // its neighbour's spread, as learnt this scan
+        if (continuesBackground(i, m)) {
+          m.background = true;
+          dirty = true;
+        }
+      }
     }
+  }
+  if (hit_var >= 0.0) {
+    pending_[pending_n_] = {static_cast<uint32_t>(i), static_cast<uint32_t>(match)};
+    pending_var_[pending_n_++] = hit_var;
+  } else if (dirty) {
+    dirty_[dirty_n_++] = static_cast<uint32_t>(i);
   }
 }
 
@@ -230,8 +369,10 @@ int BackgroundModel::promoteSteady(double min_fraction) {
   if (!(learnt_s_ > 0.0)) return 0;
   int promoted = 0;
   const auto need = static_cast<float>(min_fraction * learnt_s_);
-  for (auto& modes : modes_) {
-    for (RangeMode& m : modes) {
+  for (std::size_t i = 0; i < beams_; ++i) {
+    RangeMode* modes = beamModes(i);
+    for (std::size_t k = 0; k < count_[i]; ++k) {
+      RangeMode& m = modes[k];
       if (m.background || m.seen_s < need) continue;
       m.background = true;
       ++promoted;
@@ -263,44 +404,72 @@ std::string BackgroundModel::geometryMismatch(const sensors::Scan& scan) const {
 bool BackgroundModel::continuesBackground(std::size_t i, const RangeMode& m) const {
   for (std::size_t j : {i - 1, i + 1}) {
     if (j >= beams_) continue;  // i - 1 wraps for i = 0
-    for (const RangeMode& n : modes_[j])
+    for (const RangeMode& n : modes(j))
       if (n.background && !n.noReturn() && std::abs(n.range_m - m.range_m) <= tolerance(n, n.range_m)) return true;
   }
   return false;
 }
 
-void BackgroundModel::refreshLimits() {
-  for (std::size_t i = 0; i < beams_; ++i) {
-    float lim = kNaN;
-    for (const RangeMode& m : modes_[i]) {
-      if (!m.background) continue;
-      const float l = m.noReturn() ? kInf : static_cast<float>(m.range_m - tolerance(m, m.range_m));
-      if (std::isnan(lim) || l < lim) lim = l;
-    }
-    limit_m_[i] = lim;
+float BackgroundModel::beamLimit(std::size_t i) const {
+  const RangeMode* modes = beamModes(i);
+  const double* tols = tol_.data() + i * cap_;
+  float lim = kNaN;
+  for (std::size_t k = 0; k < count_[i]; ++k) {
+    const RangeMode& m = modes[k];
+    if (!m.background) continue;
+    // tols[k] == tolerance(m, m.range_m)
+    const float l = m.noReturn() ? kInf : static_cast<float>(m.range_m - tols[k]);
+    if (!(l >= lim)) lim = l;  // std::isnan(lim) || l < lim, as l is never NaN
   }
+  return lim;
+}
+
+void BackgroundModel::refreshLimits() {
+  for (std::size_t i = 0; i < beams_; ++i) limit_m_[i] = beamLimit(i);
 }
 
 void BackgroundModel::classify(const sensors::Scan& scan, std::vector<BeamState>& out) const {
-  out.resize(scan.size());
-  const bool usable = scan.size() == beams_;
-  const int nb = options_.neighbour_beams;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (!scan.isReturn(i)) {
-      out[i] = BeamState::kNoReturn;
-      continue;
-    }
-    if (!usable || std::isnan(limit_m_[i])) {
-      out[i] = BeamState::kUnknown;
-      continue;
-    }
-    float bound = limit_m_[i];
-    const std::size_t lo = i >= static_cast<std::size_t>(nb) ? i - nb : 0;
-    const std::size_t hi = std::min(beams_ - 1, i + static_cast<std::size_t>(nb));
-    for (std::size_t j = lo; j <= hi; ++j) {
-      if (!std::isnan(limit_m_[j])) bound = std::min(bound, limit_m_[j]);
-    }
-    out[i] = scan.ranges_m[i] < bound ? BeamState::kForeground : BeamState::kBackground;
+  const std::size_t n = scan.size();
+  out.resize(n);
+  const float* ranges = scan.ranges_m.data();
+  const float rmin = scan.range_min_m, rmax = scan.range_max_m;
+  BeamState* o = out.data();
+  if (n != beams_) {
+    for (std::size_t i = 0; i < n; ++i)
+      o[i] = sensors::classifyBeam(ranges[i], rmin, rmax) == sensors::BeamClass::kReturn ? BeamState::kUnknown
+                                                                                         : BeamState::kNoReturn;
+    return;
+  }
+  const float* limit = limit_m_.data();
+  const std::size_t nb = static_cast<std::size_t>(options_.neighbour_beams);
+  // Branch-free (returns, background and foreground interleave along a
+  // scan): the nearest background of the beam and of its neighbours that
+  // have one, a min, so the order of the comparisons does not matter.
+  auto state = [&](std::size_t i, float bound) {
+    const float r = ranges[i];
+    // classifyBeam(r, ...) == kReturn: finite, > 0 and in [range_min, range_max] (false for NaN).
+    const bool ret = (r > 0.0f) & (r < kInf) & (r >= rmin) & (r <= rmax);
+    const bool known = limit[i] == limit[i];  // the beam has a background
+    const int fg = r < bound;
+    return static_cast<BeamState>(ret ? (known ? static_cast<int>(BeamState::kBackground) + fg
+                                               : static_cast<int>(BeamState::kUnknown))
+                                      : static_cast<int>(BeamState::kNoReturn));
+  };
+  static_assert(static_cast<int>(BeamState::kForeground) == static_cast<int>(BeamState::kBackground) + 1);
+  auto lower = [](float bound, float l) { return l < bound ? l : bound; };  // false for NaN l
+  std::size_t i = 0;
+  if (nb == 1 && n >= 3) {
+    o[0] = state(0, lower(limit[0], limit[1]));
+    for (i = 1; i + 1 < n; ++i) o[i] = state(i, lower(lower(limit[i], limit[i - 1]), limit[i + 1]));
+    o[n - 1] = state(n - 1, lower(limit[n - 1], limit[n - 2]));
+    return;
+  }
+  for (; i < n; ++i) {
+    float bound = limit[i];
+    const std::size_t lo = i >= nb ? i - nb : 0;
+    const std::size_t hi = std::min(n - 1, i + nb);
+    for (std::size_t j = lo; j <= hi; ++j) bound = lower(bound, limit[j]);
+    o[i] = state(i, bound);
   }
 }
 
@@ -312,7 +481,7 @@ void BackgroundModel::classifyAndUpdate(const sensors::Scan& scan, std::vector<B
 
 float BackgroundModel::nearestBackground(std::size_t i) const {
   float best = kNaN;
-  for (const RangeMode& m : modes_[i]) {
+  for (const RangeMode& m : modes(i)) {
     if (m.background && (std::isnan(best) || m.range_m < best)) best = m.range_m;
   }
   return best;
@@ -320,7 +489,7 @@ float BackgroundModel::nearestBackground(std::size_t i) const {
 
 std::vector<float> BackgroundModel::backgroundRanges(std::size_t i) const {
   std::vector<float> out;
-  for (const RangeMode& m : modes_[i]) {
+  for (const RangeMode& m : modes(i)) {
     if (m.background) out.push_back(m.range_m);
   }
   std::sort(out.begin(), out.end());
@@ -351,7 +520,7 @@ void BackgroundModel::save(const std::string& path) const {
   f << std::setprecision(5);
   for (std::size_t i = 0; i < beams_; ++i) {
     std::vector<const RangeMode*> bg;
-    for (const RangeMode& m : modes_[i]) {
+    for (const RangeMode& m : modes(i)) {
       if (m.background) bg.push_back(&m);
     }
     std::sort(bg.begin(), bg.end(), [](const RangeMode* a, const RangeMode* b) { return a->range_m < b->range_m; });
@@ -399,7 +568,7 @@ BackgroundModel BackgroundModel::load(const std::string& path, BackgroundOptions
         if (!(rm.range_m > 0) || !(rm.sigma_m > 0)) throw ConfigError("");
         rm.background = true;
         rm.presence = 1.0f;
-        if (bm.modes_[i].size() < static_cast<std::size_t>(options.modes_per_beam)) bm.modes_[i].push_back(rm);
+        if (bm.count_[i] < bm.cap_) bm.setMode(i, bm.count_[i]++, rm);
       } catch (const std::exception&) {
         throw ConfigError(path + ": modes[" + std::to_string(i) + "][" + std::to_string(k) +
                           "] must be [range_m > 0, sigma_m > 0]");

@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sensors/scan.h"
@@ -111,6 +112,22 @@ struct RangeMode {
   bool noReturn() const { return std::isinf(range_m); }
 };
 
+/// The modes of one beam (a view into the model's flat per-beam storage;
+/// valid until the model next learns).
+class ModeSpan {
+ public:
+  ModeSpan(const RangeMode* first, std::size_t n) : first_(first), n_(n) {}
+  const RangeMode* begin() const { return first_; }
+  const RangeMode* end() const { return first_ + n_; }
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const RangeMode& operator[](std::size_t k) const { return first_[k]; }
+
+ private:
+  const RangeMode* first_;
+  std::size_t n_;
+};
+
 class BackgroundModel {
  public:
   explicit BackgroundModel(BackgroundOptions options = {});
@@ -137,7 +154,7 @@ class BackgroundModel {
   float nearestBackground(std::size_t i) const;
   /// Every background range of beam i, nearest first (+inf last if any).
   std::vector<float> backgroundRanges(std::size_t i) const;
-  const std::vector<RangeMode>& modes(std::size_t i) const { return modes_[i]; }
+  ModeSpan modes(std::size_t i) const { return {store_.data() + i * cap_, count_[i]}; }
   /// Fraction of beams that have a background [0, 1].
   double learntFraction() const;
 
@@ -169,12 +186,24 @@ class BackgroundModel {
   }
 
  private:
+  struct Step;
   void init(const sensors::Scan& scan);
   double tolerance(const RangeMode& m, double r) const;
-  void updateBeam(std::size_t i, float r, bool has_return, double dt_s, double beta);
+  void updateBeam(std::size_t i, float r, bool has_return, const Step& step);
+  /// tolerance(m, m.range_m), as cached in tol_.
+  double modeTolerance(const RangeMode& m) const;
+  /// Writes mode k of beam i and its cached tolerance.
+  void setMode(std::size_t i, std::size_t k, const RangeMode& m);
+  /// Sets the spread of beam's background surface hit in this scan now
+  /// (update() sets all of them at the end).
+  void resolvePending(std::size_t beam);
   void refreshLimits();
+  /// Nearest background range minus its tolerance of beam i (see limit_m_).
+  float beamLimit(std::size_t i) const;
   /// A neighbouring beam has a background surface at m's range.
   bool continuesBackground(std::size_t i, const RangeMode& m) const;
+  RangeMode* beamModes(std::size_t i) { return store_.data() + i * cap_; }
+  const RangeMode* beamModes(std::size_t i) const { return store_.data() + i * cap_; }
 
   BackgroundOptions options_;
   std::string sensor_;
@@ -185,7 +214,20 @@ class BackgroundModel {
   int64_t last_stamp_ns_ = 0;
   int64_t scans_ = 0;
   double learnt_s_ = 0.0;
-  std::vector<std::vector<RangeMode>> modes_;
+  /// Per beam cap_ mode slots (one flat block, no allocation per beam or per
+  /// scan); the first count_[i] of beam i are in use, in insertion order.
+  std::size_t cap_ = 0;
+  std::vector<RangeMode> store_;
+  std::vector<uint8_t> count_;
+  /// Per slot: tolerance(m, m.range_m) of its mode (kept with every write).
+  std::vector<double> tol_;
+  /// During update(): the background surfaces hit (beam, slot) and their
+  /// new variances, whose square roots are taken together at the end; the
+  /// beams whose background surfaces changed otherwise. Reused buffers.
+  std::vector<std::pair<uint32_t, uint32_t>> pending_;
+  std::vector<double> pending_var_;
+  std::vector<uint32_t> dirty_;
+  std::size_t pending_n_ = 0, dirty_n_ = 0;  ///< entries in use (the buffers have one per beam)
   /// Per beam: the previous scan had a return.
   std::vector<uint8_t> had_return_;
   /// Per beam: nearest background range minus its tolerance (+inf for open

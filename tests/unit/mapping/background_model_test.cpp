@@ -275,6 +275,88 @@ TEST(BackgroundModel, ScanWithOtherBeamCountIsAnInputError) {
   EXPECT_THROW(m.update(f.next(f.room)), InputError);
 }
 
+/// Three identical beams at `range_m`.
+sensors::Scan threeBeams(int64_t t_ns, float range_m) {
+  sensors::Scan s;
+  s.sensor = "s";
+  s.stamp_ns = t_ns;
+  s.angle_min_rad = -0.01f;
+  s.angle_increment_rad = 0.01f;
+  s.range_min_m = 0.05f;
+  s.range_max_m = 20.0f;
+  s.ranges_m.assign(3, range_m);
+  return s;
+}
+
+/// The limit the model must classify with: the nearest background range
+/// minus its tolerance (here 3 sigma: match_min_m tiny, match_rel 0).
+float expectedLimit(const BackgroundModel& m, std::size_t i) {
+  float lim = std::numeric_limits<float>::quiet_NaN();
+  for (const RangeMode& r : m.modes(i)) {
+    if (!r.background) continue;
+    const float l = r.noReturn() ? std::numeric_limits<float>::infinity()
+                                 : static_cast<float>(r.range_m - std::max(1e-4, 3.0 * static_cast<double>(r.sigma_m)));
+    if (std::isnan(lim) || l < lim) lim = l;
+  }
+  return lim;
+}
+
+// A wall at 2 m learnt, then gone: the wall behind it at 4 m becomes
+// background and, ten seconds later, the contradicted 2 m surface is
+// forgotten in a scan that hits the 4 m one (its slot moves down while its
+// spread is being learnt). After every scan the classification bound is the
+// one the modes give, to the bit: a return at the bound is background, the
+// float just in front of it foreground.
+TEST(BackgroundModel, ForgettingASurfaceWhileTheOneBehindIsHitKeepsTheBoundExact) {
+  BackgroundOptions o;
+  o.match_min_m = 1e-4;
+  o.match_rel = 0.0;
+  BackgroundModel m(o);
+  int64_t t = 0;
+  for (int k = 0; k < 60; ++k) m.update(threeBeams(t += kDtNs, k % 2 ? 2.0f : 2.015f));
+  ASSERT_EQ(m.modes(1).size(), 1u);
+  ASSERT_TRUE(m.modes(1)[0].background);
+  bool forgotten = false;
+  std::vector<BeamState> st;
+  // The 4 m surface's running mean and spread, computed here as the model
+  // documents them (a = mean_alpha), from its first return on.
+  float mean = 0.0f, sigma = 0.0f;
+  for (int k = 0; k < 150; ++k) {
+    const std::size_t before = m.modes(1).size();
+    const float r = k % 3 ? 4.0f : 4.03f;
+    m.update(threeBeams(t += kDtNs, r));
+    if (k == 0) {
+      mean = r;
+      sigma = static_cast<float>(o.sigma_init_m);
+    } else {
+      const double a = o.mean_alpha, d = static_cast<double>(r) - mean;
+      mean += static_cast<float>(a * d);
+      sigma = static_cast<float>(std::max(o.sigma_min_m, std::sqrt((1.0 - a) * (sigma * sigma + a * d * d))));
+    }
+    const RangeMode* far = nullptr;
+    for (const RangeMode& x : m.modes(1))
+      if (x.range_m > 3.0f) far = &x;
+    ASSERT_NE(far, nullptr);
+    EXPECT_EQ(far->range_m, mean) << "scan " << k;
+    EXPECT_EQ(far->sigma_m, sigma) << "scan " << k;
+    if (before == 2 && m.modes(1).size() == 1) {
+      forgotten = true;
+      EXPECT_EQ(far, &m.modes(1)[0]);  // the surface hit, in slot 0 now
+    }
+    const float lim = expectedLimit(m, 1);
+    if (std::isnan(lim)) continue;
+    ASSERT_TRUE(std::isfinite(lim));
+    m.classify(threeBeams(t, lim), st);
+    EXPECT_EQ(st[1], BeamState::kBackground) << "scan " << k;
+    m.classify(threeBeams(t, std::nextafter(lim, 0.0f)), st);
+    EXPECT_EQ(st[1], BeamState::kForeground) << "scan " << k;
+  }
+  EXPECT_TRUE(forgotten);
+  ASSERT_EQ(m.modes(1).size(), 1u);
+  EXPECT_TRUE(m.modes(1)[0].background);
+  EXPECT_GT(m.modes(1)[0].sigma_m, o.sigma_min_m);  // learnt from the 3 cm jitter, not the floor
+}
+
 // An empty-site reference from two seconds of an empty room: reveal's
 // presence score needs ~3.5 s, promoteSteady makes every steady surface
 // background at once, and a person standing there later is foreground.
