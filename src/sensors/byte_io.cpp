@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -40,6 +41,15 @@ MappedFile::MappedFile(const std::string& path) {
     }
   }
   ::close(fd);
+}
+
+void MappedFile::forget(std::size_t begin, std::size_t end) const {
+  if (!map_) return;
+  end = std::min(end, size_);
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  begin = (begin + page - 1) / page * page;  // whole pages inside [begin, end) only
+  end = end / page * page;
+  if (end > begin) ::madvise(static_cast<uint8_t*>(map_) + begin, end - begin, MADV_DONTNEED);
 }
 
 MappedFile::~MappedFile() {

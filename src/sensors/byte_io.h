@@ -82,6 +82,12 @@ class MappedFile {
 
   const uint8_t* data() const { return data_; }
   std::size_t size() const { return size_; }
+  /// The bytes [begin, end) will not be read again soon: their pages leave
+  /// the process's resident memory (madvise DONTNEED; the page cache keeps
+  /// them, a later read maps them back). Streaming readers call it behind
+  /// their read position so that resident memory does not grow with the
+  /// file. No-op for a file read into memory.
+  void forget(std::size_t begin, std::size_t end) const;
 
  private:
   const uint8_t* data_ = nullptr;

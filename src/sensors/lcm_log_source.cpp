@@ -100,7 +100,12 @@ class LcmLogSource : public ScanSource {
     LcmLogEvent ev;
     std::string problem;
     LcmLogStatus st;
+    std::size_t forgotten = 0;
     while ((st = nextLcmLogEvent(file_.data(), file_.size(), pos, ev, problem)) != LcmLogStatus::kEnd) {
+      if (pos >= forgotten + kForgetBytes) {
+        file_.forget(forgotten, pos);  // resident memory stays bounded however long the log
+        forgotten = pos;
+      }
       if (st != LcmLogStatus::kOk) continue;
       if (!counts.count(ev.channel) && (std::regex_match(ev.channel, scan_re) || isScanEvent(ev.data, ev.size))) {
         scan_channels.push_back(ev.channel);
@@ -117,11 +122,16 @@ class LcmLogSource : public ScanSource {
       selected_ = selectTopics(scan_channels, options.topics, "LCM log " + path);
     }
     for (const auto& c : scan_channels) topics_.push_back({c, "laflector_lcm.scan_t", counts[c]});
+    file_.forget(0, file_.size());  // the first pass read it all: resident memory back to nothing
   }
 
   bool next(Scan& out) override {
     LcmLogEvent ev;
     std::string problem;
+    if (pos_ >= forgotten_ + kForgetBytes) {
+      file_.forget(forgotten_, pos_);  // read: resident memory stays bounded however long the log
+      forgotten_ = pos_;
+    }
     while (true) {
       const LcmLogStatus st = nextLcmLogEvent(file_.data(), file_.size(), pos_, ev, problem);
       if (st == LcmLogStatus::kEnd) return false;
@@ -178,6 +188,8 @@ class LcmLogSource : public ScanSource {
   std::set<std::string> selected_;
   std::vector<TopicInfo> topics_;
   std::size_t pos_ = 0;
+  std::size_t forgotten_ = 0;  ///< pages before it were given back (MappedFile::forget)
+  static constexpr std::size_t kForgetBytes = 8u << 20;
   ScanHygiene hygiene_;
   laflector_lcm::scan_t msg_{};
 };

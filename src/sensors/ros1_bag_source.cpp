@@ -63,9 +63,15 @@ class Ros1BagSource : public ScanSource {
       if (conns.count(m.conn)) selected_.push_back(m);
     }
     for (const auto& t : scan_topics) topics_.push_back({t, kRos1LaserScanType, counts[t]});
+    if (file_) file_->forget(0, file_->size());  // the index is read: resident memory back to nothing
   }
 
   bool next(Scan& out) override {
+    // Messages come in record-time order through the index, mostly (not
+    // always) in file order: the whole map is given back now and then, and
+    // what is read again maps back from the page cache. Resident memory
+    // stays bounded however long the bag.
+    if (file_ && i_ % kForgetEvery == kForgetEvery - 1) file_->forget(0, file_->size());
     while (i_ < selected_.size()) {
       const ros1::MessageRef& m = selected_[i_++];
       const ros1::Connection& c = bag_->connections().at(m.conn);
@@ -109,6 +115,7 @@ class Ros1BagSource : public ScanSource {
   std::vector<ros1::MessageRef> selected_;
   std::vector<TopicInfo> topics_;
   std::size_t i_ = 0;
+  static constexpr std::size_t kForgetEvery = 4096;
   ScanHygiene hygiene_;
   LaserScanExtras extras_;
 };

@@ -39,41 +39,112 @@ std::string jsonEscape(const std::string& s) {
   return o;
 }
 
-// Beam of `scan geometry` towards sensor-frame point p; -1 outside.
-int beamTowards(const mapping::BackgroundModel& bg, const Eigen::Vector2d& p) {
-  if (bg.beams() < 2 || bg.angleIncrementRad() == 0.0f) return -1;
-  const double a = std::atan2(p.y(), p.x());
-  for (double k : {0.0, 2.0 * geometry::kPi, -2.0 * geometry::kPi}) {
-    const double f = (a + k - bg.angleMinRad()) / bg.angleIncrementRad();
-    if (f >= -0.5 && f <= static_cast<double>(bg.beams()) - 0.5) return static_cast<int>(std::lround(f));
+// Every published row of the run (confirmed and occluded), spilled to an
+// unnamed temporary file as it is produced: the checks that need the end of
+// the run (static structure as the evidence grid holds it by then, the
+// picture) read them back, so memory does not grow with the recording.
+class RowSpill {
+ public:
+  struct Row {
+    int64_t stamp_ns;
+    double x, y;
+    int64_t id2;  ///< 2 * id + 1 when occluded
+    int64_t id() const { return id2 >> 1; }
+    bool occluded() const { return (id2 & 1) != 0; }
+  };
+  RowSpill() : f_(std::tmpfile()) {
+    if (!f_) throw InputError("cannot create a temporary file for the run's track rows (is TMPDIR writable?)");
+    buf_.reserve(kChunk);
   }
-  return -1;
-}
+  ~RowSpill() { std::fclose(f_); }
+  RowSpill(const RowSpill&) = delete;
+  RowSpill& operator=(const RowSpill&) = delete;
+  void add(int64_t stamp_ns, int64_t id, const Eigen::Vector2d& p, bool occluded) {
+    buf_.push_back({stamp_ns, p.x(), p.y(), 2 * id + (occluded ? 1 : 0)});
+    if (buf_.size() == kChunk) spill();
+  }
+  /// Calls fn(row) for every row, in the order they were added.
+  template <typename Fn>
+  void forEach(Fn&& fn) {
+    spill();
+    std::rewind(f_);
+    std::vector<Row> chunk(kChunk);
+    for (;;) {
+      const std::size_t n = std::fread(chunk.data(), sizeof(Row), kChunk, f_);
+      for (std::size_t i = 0; i < n; ++i) fn(chunk[i]);
+      if (n < kChunk) break;
+    }
+    if (std::ferror(f_)) throw InputError("temporary file of the run's track rows: read failed");
+    std::fseek(f_, 0, SEEK_END);
+  }
 
-struct ConfirmedRow {
-  int64_t stamp_ns;
-  int64_t id;
-  Eigen::Vector2d p;
+ private:
+  void spill() {
+    if (buf_.empty()) return;
+    if (std::fwrite(buf_.data(), sizeof(Row), buf_.size(), f_) != buf_.size())
+      throw InputError("temporary file of the run's track rows: write failed (disk full?)");
+    buf_.clear();
+  }
+  static constexpr std::size_t kChunk = 1 << 14;
+  std::FILE* f_;
+  std::vector<Row> buf_;
 };
 
-// Whether a confirmed row sits on a learnt background surface (within
-// kStaticMarginM along a sensor's beam; the measure before the evidence grid).
-bool onBackgroundSurface(const TrackerPipeline& pipe, const std::vector<geometry::Pose2>& poses,
-                         const Eigen::Vector2d& p_site) {
-  for (std::size_t s = 0; s < poses.size(); ++s) {
-    const auto* det = pipe.detector(static_cast<int>(s));
-    const auto* bg = det ? det->background() : nullptr;
-    if (!bg) continue;
-    const Eigen::Vector2d p = poses[s].inverse() * p_site;
-    const int b = beamTowards(*bg, p);
-    if (b < 0) continue;
-    const double rng = p.norm();
-    for (int k = std::max(0, b - 1); k <= std::min(static_cast<int>(bg->beams()) - 1, b + 1); ++k)
-      for (float bgr : bg->backgroundRanges(static_cast<std::size_t>(k)))
-        if (std::isfinite(bgr) && std::abs(rng - bgr) < kStaticMarginM) return true;
+// Every sensor's learnt background surfaces by beam (as at the end of the
+// run), for "on a learnt background surface" (the measure before the
+// evidence grid): within kStaticMarginM along a sensor's beam.
+class BackgroundSurfaces {
+ public:
+  BackgroundSurfaces(const TrackerPipeline& pipe, const std::vector<geometry::Pose2>& poses) {
+    for (std::size_t s = 0; s < poses.size(); ++s) {
+      const auto* det = pipe.detector(static_cast<int>(s));
+      const auto* bg = det ? det->background() : nullptr;
+      if (!bg || bg->beams() < 2 || bg->angleIncrementRad() == 0.0f) continue;
+      Sensor x;
+      x.T_inv = poses[s].inverse();
+      x.angle_min = bg->angleMinRad();
+      x.increment = bg->angleIncrementRad();
+      x.beams = static_cast<int>(bg->beams());
+      x.first.push_back(0);
+      for (std::size_t b = 0; b < bg->beams(); ++b) {
+        for (float r : bg->backgroundRanges(b)) x.ranges.push_back(r);
+        x.first.push_back(x.ranges.size());
+      }
+      sensors_.push_back(std::move(x));
+    }
   }
-  return false;
-}
+  bool on(const Eigen::Vector2d& p_site) const {
+    for (const Sensor& x : sensors_) {
+      const Eigen::Vector2d p = x.T_inv * p_site;
+      const int b = x.beamTowards(p);
+      if (b < 0) continue;
+      const double rng = p.norm();
+      for (int k = std::max(0, b - 1); k <= std::min(x.beams - 1, b + 1); ++k)
+        for (std::size_t j = x.first[k]; j < x.first[k + 1]; ++j)
+          if (std::isfinite(x.ranges[j]) && std::abs(rng - x.ranges[j]) < kStaticMarginM) return true;
+    }
+    return false;
+  }
+
+ private:
+  struct Sensor {
+    geometry::Pose2 T_inv;
+    float angle_min = 0, increment = 0;
+    int beams = 0;
+    std::vector<std::size_t> first;  ///< beam b's ranges: [first[b], first[b + 1])
+    std::vector<float> ranges;
+    // Beam towards sensor-frame point p; -1 outside.
+    int beamTowards(const Eigen::Vector2d& p) const {
+      const double a = std::atan2(p.y(), p.x());
+      for (double k : {0.0, 2.0 * geometry::kPi, -2.0 * geometry::kPi}) {
+        const double f = (a + k - angle_min) / increment;
+        if (f >= -0.5 && f <= static_cast<double>(beams) - 0.5) return static_cast<int>(std::lround(f));
+      }
+      return -1;
+    }
+  };
+  std::vector<Sensor> sensors_;
+};
 
 struct Stay {
   double s = 0;
@@ -82,37 +153,47 @@ struct Stay {
   Eigen::Vector2d at{0, 0};
 };
 
-// Longest continuous stay of one confirmed track where `on` holds.
-template <typename On>
-Stay longestStay(const std::vector<ConfirmedRow>& rows, On&& on) {
-  Stay best;
-  std::map<int64_t, std::pair<int64_t, int64_t>> run;  // id -> (start, last) of the current run
-  for (const auto& row : rows) {
-    auto it = run.find(row.id);
-    if (!on(row.p)) {
-      if (it != run.end()) run.erase(it);
-      continue;
+// Longest continuous stay of one confirmed track where on(p) holds, fed the
+// confirmed rows in time order.
+class LongestStay {
+ public:
+  template <typename On>
+  void add(int64_t stamp_ns, int64_t id, const Eigen::Vector2d& p, On&& on) {
+    auto it = run_.find(id);
+    if (!on(p)) {
+      if (it != run_.end()) run_.erase(it);
+      return;
     }
-    if (it == run.end()) it = run.emplace(row.id, std::make_pair(row.stamp_ns, row.stamp_ns)).first;
-    it->second.second = row.stamp_ns;
+    if (it == run_.end()) it = run_.emplace(id, std::make_pair(stamp_ns, stamp_ns)).first;
+    it->second.second = stamp_ns;
     const double d = nsToSeconds(it->second.second - it->second.first);
-    if (d > best.s) best = {d, row.id, nsToSeconds(it->second.first), row.p};
+    if (d > best_.s) best_ = {d, id, nsToSeconds(it->second.first), p};
   }
-  return best;
-}
+  const Stay& best() const { return best_; }
+
+ private:
+  Stay best_;
+  std::map<int64_t, std::pair<int64_t, int64_t>> run_;  // id -> (start, last) of the current run
+};
 
 // Static structure is what the site's evidence grid holds as static (by the
 // end of the run); the stay on learnt background surfaces is kept beside it.
-void staticStructureCheck(const TrackerPipeline& pipe, const mapping::EvidenceGrid& grid,
-                          const std::vector<ConfirmedRow>& rows, OfflineResult& r) {
-  const Stay st = longestStay(rows, [&](const Eigen::Vector2d& p) { return grid.isStatic(p); });
+void staticStructureCheck(const TrackerPipeline& pipe, const mapping::EvidenceGrid& grid, RowSpill& rows,
+                          OfflineResult& r) {
+  const BackgroundSurfaces surfaces(pipe, site::sensorPoses(pipe.site()));
+  LongestStay on_static, on_background;
+  rows.forEach([&](const RowSpill::Row& row) {
+    if (row.occluded()) return;  // a prediction: not checked against static structure
+    const Eigen::Vector2d p(row.x, row.y);
+    on_static.add(row.stamp_ns, row.id(), p, [&](const Eigen::Vector2d& q) { return grid.isStatic(q); });
+    on_background.add(row.stamp_ns, row.id(), p, [&](const Eigen::Vector2d& q) { return surfaces.on(q); });
+  });
+  const Stay& st = on_static.best();
   r.max_on_static_s = st.s;
   r.max_on_static_track = st.track;
   r.max_on_static_from_s = st.from_s;
   r.max_on_static_at_m = st.at;
-  const auto poses = site::sensorPoses(pipe.site());
-  r.max_on_background_s =
-      longestStay(rows, [&](const Eigen::Vector2d& p) { return onBackgroundSurface(pipe, poses, p); }).s;
+  r.max_on_background_s = on_background.best().s;
   r.evidence_static_cells = grid.staticCells();
 }
 
@@ -181,7 +262,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv, o.include_coasting);
   std::unique_ptr<TracksLogWriter> lcmlog;
   if (!o.tracks_lcmlog.empty()) lcmlog = std::make_unique<TracksLogWriter>(o.tracks_lcmlog);
-  std::vector<ConfirmedRow> confirmed_rows;
+  RowSpill rows;
   // What the outputs get: every update, smoothed (default) or as tracked.
   auto emit = [&](int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
     if (csv) csv->write(stamp_ns, tracks, site);
@@ -189,13 +270,15 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     int64_t confirmed = 0;
     for (const auto& t : tracks) {
       if (!tracking::isPublished(t.state)) continue;
-      r.track_rows.push_back({nsToSeconds(stamp_ns), t.id, t.x(0), t.x(1), t.x(2), t.x(3)});
-      if (t.state == tracking::TrackState::kOccluded) {
+      ++r.rows;
+      if (o.keep_track_rows) r.track_rows.push_back({nsToSeconds(stamp_ns), t.id, t.x(0), t.x(1), t.x(2), t.x(3)});
+      const bool occluded = t.state == tracking::TrackState::kOccluded;
+      rows.add(stamp_ns, t.id, t.x.head<2>(), occluded);
+      if (occluded) {
         ++r.occluded_rows;
         continue;  // a prediction: neither counted as seen nor checked against static structure
       }
       ++confirmed;
-      confirmed_rows.push_back({stamp_ns, t.id, t.x.head<2>()});
     }
     r.max_concurrent = std::max(r.max_concurrent, confirmed);
   };
@@ -250,6 +333,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
         measureScan(s, scan);
       }
     }
+    source.reset();  // one recording open at a time
     source = open();
     poser = newPoser();  // the tracking pass reads the scans again from the start
     for (auto& w : watches) w = platform::MotionWatch();  // (verdicts in `moving` stay)
@@ -325,8 +409,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     }
   }
   if (const BumpGuard* g = pipe.bumpGuard()) r.bump_events = g->events();
-  r.rows = static_cast<int64_t>(r.track_rows.size());
-  staticStructureCheck(pipe, own_grid ? *own_grid : *pipe.evidence(), confirmed_rows, r);
+  staticStructureCheck(pipe, own_grid ? *own_grid : *pipe.evidence(), rows, r);
   for (std::size_t s = 0; s < site.sensors.size(); ++s) {
     const auto* det = pipe.detector(static_cast<int>(s));
     const auto* bg = det ? det->background() : nullptr;
@@ -345,7 +428,12 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   r.skips = skips;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!o.tracks_png.empty())
-    renderTracksPng(o.tracks_png, r.track_rows, site, r.background_points,
+    renderTracksPng(
+        o.tracks_png,
+        [&](const std::function<void(const TrackRow&)>& fn) {
+          rows.forEach([&](const RowSpill::Row& x) { fn({nsToSeconds(x.stamp_ns), x.id(), x.x, x.y, 0.0, 0.0}); });
+        },
+        site, r.background_points,
                     std::to_string(r.unique_tracks) + " tracks, " + std::to_string(r.scans) + " scans");
   if (!o.summary_json.empty()) {
     std::ofstream js(o.summary_json);

@@ -56,6 +56,11 @@ struct OfflineOptions {
   bool header_clock = true;       ///< false: --record-clock (bag record time)
   bool progress = true;
   bool quiet = false;
+  /// Also keep every published row in OfflineResult::track_rows (tests and
+  /// in-process callers that score them). The app (addTrackerFlags) does
+  /// not: its rows go to the files as they are produced and memory stays
+  /// bounded.
+  bool keep_track_rows = true;
 };
 
 struct SensorSummary {
@@ -110,7 +115,9 @@ struct OfflineResult {
   std::string reference = "none";
   std::vector<calibration::BumpEvent> bump_events;
   std::string skips;           ///< skip summary
-  std::vector<TrackRow> track_rows;  ///< confirmed and occluded tracks per update (what the CSV holds by default)
+  /// Confirmed and occluded tracks per update (what the CSV holds by
+  /// default); empty unless OfflineOptions::keep_track_rows.
+  std::vector<TrackRow> track_rows;
   std::vector<Eigen::Vector2d> background_points;  ///< learnt static points, site frame (for pictures)
 };
 

@@ -1,6 +1,7 @@
 #include "tracker_app/track_output.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -32,15 +33,53 @@ TracksCsvWriter::TracksCsvWriter(const std::string& path, bool include_coasting)
   out_ << "t,track_id,x,y,vx,vy,state,sigma_x_m,sigma_y_m,age_s,since_seen_s,sensors\n";
 }
 
+namespace {
+
+// printf("%.Nf") of v, without printf: std::to_chars gives the same digits
+// (shortest-exact, round-half-even, "nan"/"inf" as glibc) at a fraction of
+// the cost (the CSV was a quarter of an offline run's CPU).
+char* putFixed(char* p, char* end, double v, int precision) {
+  return std::to_chars(p, end, v, std::chars_format::fixed, precision).ptr;
+}
+
+}  // namespace
+
+const std::string& TracksCsvWriter::sensorsOf(uint64_t mask, const site::Site& site) {
+  for (const auto& [m, text] : sensor_lists_)
+    if (m == mask) return text;
+  if (sensor_lists_.size() >= 64) sensor_lists_.clear();  // a bounded cache
+  sensor_lists_.emplace_back(mask, sensorList(mask, site, "|"));
+  return sensor_lists_.back().second;
+}
+
 void TracksCsvWriter::write(int64_t stamp_ns, const std::vector<tracking::TrackView>& tracks, const site::Site& site) {
-  char buf[256];
+  // Columns as "%.6f,%lld,%.4f,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.3f,%.3f,<sensors>".
+  char buf[512];
+  char* const end = buf + sizeof buf - 1;
+  char t_text[64];
+  const char* const t_end = putFixed(t_text, t_text + sizeof t_text, nsToSeconds(stamp_ns), 6);
   for (const auto& t : tracks) {
     if (!tracking::isPublished(t.state) && !(include_coasting_ && t.state == tracking::TrackState::kCoasting)) continue;
-    std::snprintf(buf, sizeof buf, "%.6f,%lld,%.4f,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.3f,%.3f,", nsToSeconds(stamp_ns),
-                  static_cast<long long>(t.id), t.x(0), t.x(1), t.x(2), t.x(3), tracking::trackStateName(t.state),
-                  std::sqrt(std::max(0.0, t.P(0, 0))), std::sqrt(std::max(0.0, t.P(1, 1))),
-                  nsToSeconds(stamp_ns - t.born_ns), nsToSeconds(stamp_ns - t.last_seen_ns));
-    out_ << buf << sensorList(t.sensors_recent, site, "|") << "\n";
+    char* p = std::copy(static_cast<const char*>(t_text), t_end, buf);
+    *p++ = ',';
+    p = std::to_chars(p, end, static_cast<long long>(t.id)).ptr;
+    for (int k = 0; k < 4; ++k) {
+      *p++ = ',';
+      p = putFixed(p, end, t.x(k), 4);
+    }
+    *p++ = ',';
+    for (const char* n = tracking::trackStateName(t.state); *n && p < end; ++n) *p++ = *n;
+    *p++ = ',';
+    p = putFixed(p, end, std::sqrt(std::max(0.0, t.P(0, 0))), 4);
+    *p++ = ',';
+    p = putFixed(p, end, std::sqrt(std::max(0.0, t.P(1, 1))), 4);
+    *p++ = ',';
+    p = putFixed(p, end, nsToSeconds(stamp_ns - t.born_ns), 3);
+    *p++ = ',';
+    p = putFixed(p, end, nsToSeconds(stamp_ns - t.last_seen_ns), 3);
+    *p++ = ',';
+    out_.write(buf, p - buf);
+    out_ << sensorsOf(t.sensors_recent, site) << '\n';
     ++rows_;
   }
 }
@@ -130,11 +169,19 @@ void TracksLogWriter::write(int64_t stamp_ns, int64_t update_seq, const std::vec
 void renderTracksPng(const std::string& path, const std::vector<TrackRow>& rows, const site::Site& site,
                      const std::vector<Eigen::Vector2d>& static_points, const std::string& title,
                      RenderOptions o) {
+  renderTracksPng(
+      path, [&](const std::function<void(const TrackRow&)>& fn) { for (const auto& r : rows) fn(r); }, site,
+      static_points, title, o);
+}
+
+void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const site::Site& site,
+                     const std::vector<Eigen::Vector2d>& static_points, const std::string& title,
+                     RenderOptions o) {
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
   auto grow = [&](double x, double y) {
     x0 = std::min(x0, x); y0 = std::min(y0, y); x1 = std::max(x1, x); y1 = std::max(y1, y);
   };
-  for (const auto& r : rows) grow(r.x, r.y);
+  rows([&](const TrackRow& r) { grow(r.x, r.y); });
   for (const auto& p : static_points) grow(p.x(), p.y());
   for (const auto& s : site.sensors) grow(s.poseOrIdentity().x, s.poseOrIdentity().y);
   if (x0 > x1) { x0 = y0 = -1; x1 = y1 = 1; }
@@ -149,17 +196,55 @@ void renderTracksPng(const std::string& path, const std::vector<TrackRow>& rows,
   for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) cv::line(img, px(gx, y0), px(gx, y1), cv::Scalar(235, 235, 235), 1);
   for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) cv::line(img, px(x0, gy), px(x1, gy), cv::Scalar(235, 235, 235), 1);
   for (const auto& p : static_points) cv::circle(img, px(p.x(), p.y()), 1, cv::Scalar(90, 90, 90), cv::FILLED);
-  std::map<int64_t, std::vector<cv::Point>> paths;
-  for (const auto& r : rows) paths[r.id].push_back(px(r.x, r.y));
-  for (const auto& [id, pts] : paths) {
+  // Each track's path is drawn in pieces of at most kPiece points (a piece
+  // starts where the last ended), so a track holds a bounded buffer; a
+  // track's buffer is drawn and freed once it has been quiet for kQuietS.
+  constexpr std::size_t kPiece = 2048;
+  constexpr double kQuietS = 5.0;
+  struct Path {
+    cv::Scalar colour;
+    cv::Point first, last;
+    std::vector<cv::Point> pts;
+    double last_t = 0;
+  };
+  std::map<int64_t, Path> paths;
+  auto colourOf = [](int64_t id) {
     const double hue = std::fmod(static_cast<double>(id) * 0.618033988749895, 1.0) * 180.0;
     cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 220, 200)), bgr;
     cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
     const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
-    const cv::Scalar colour(c[0], c[1], c[2]);
-    cv::polylines(img, pts, false, colour, 2, cv::LINE_AA);
-    cv::circle(img, pts.front(), 4, colour, cv::FILLED);
-    cv::putText(img, std::to_string(id), pts.back() + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1);
+    return cv::Scalar(c[0], c[1], c[2]);
+  };
+  auto drawPiece = [&](Path& p) {
+    if (p.pts.size() >= 2) cv::polylines(img, p.pts, false, p.colour, 2, cv::LINE_AA);
+    const cv::Point keep = p.pts.empty() ? p.last : p.pts.back();
+    p.pts.clear();
+    p.pts.shrink_to_fit();
+    p.pts.push_back(keep);
+  };
+  int64_t since_sweep = 0;
+  rows([&](const TrackRow& r) {
+    auto [it, fresh] = paths.try_emplace(r.id);
+    Path& p = it->second;
+    const cv::Point q = px(r.x, r.y);
+    if (fresh) {
+      p.colour = colourOf(r.id);
+      p.first = q;
+    }
+    p.pts.push_back(q);
+    p.last = q;
+    p.last_t = r.t;
+    if (p.pts.size() >= kPiece) drawPiece(p);
+    if (++since_sweep >= 65536) {
+      since_sweep = 0;
+      for (auto& [id, other] : paths)
+        if (other.pts.size() > 1 && r.t - other.last_t > kQuietS) drawPiece(other);
+    }
+  });
+  for (auto& [id, p] : paths) drawPiece(p);
+  for (const auto& [id, p] : paths) {
+    cv::circle(img, p.first, 4, p.colour, cv::FILLED);
+    cv::putText(img, std::to_string(id), p.last + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, p.colour, 1);
   }
   for (const auto& s : site.sensors) {
     const auto T = s.poseOrIdentity();

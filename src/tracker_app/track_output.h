@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,10 +29,13 @@ class TracksCsvWriter {
   void close();
 
  private:
+  /// The sensors column of a mask (cached: a few masks recur).
+  const std::string& sensorsOf(uint64_t mask, const site::Site& site);
   std::string path_;
   std::ofstream out_;
   bool include_coasting_;
   int64_t rows_ = 0;
+  std::vector<std::pair<uint64_t, std::string>> sensor_lists_;
 };
 
 /// One row of a tracks CSV as read back.
@@ -72,6 +76,14 @@ struct RenderOptions {
 /// the sensors (triangles) and optional static points (e.g. each sensor's
 /// learnt background, site frame). Throws InputError when it cannot write.
 void renderTracksPng(const std::string& path, const std::vector<TrackRow>& rows, const site::Site& site,
+                     const std::vector<Eigen::Vector2d>& static_points, const std::string& title,
+                     RenderOptions options = {});
+
+/// Calls its argument for every row, in time order (it may be called twice).
+using TrackRowVisitor = std::function<void(const std::function<void(const TrackRow&)>&)>;
+/// The same picture from rows read twice (bounds, then paths) and never held:
+/// memory per track, not per row (laflector-tracker's rows stream to disk).
+void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const site::Site& site,
                      const std::vector<Eigen::Vector2d>& static_points, const std::string& title,
                      RenderOptions options = {});
 

@@ -13,6 +13,7 @@ extern "C" void onStopSignal(int) { g_stop.store(true); }
 
 void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
   OfflineOptions& o = a.offline;
+  o.keep_track_rows = false;  // the rows are in the files: memory independent of the recording's length
   app.add_option("--site", o.site_path, "site file (sensors, poses)")->required();
   app.add_option("--input", o.input, "recording: ROS 1 bag, ROS 2 bag folder, MRPT rawlog or LCM log");
   app.add_option("--topic", o.topics, "read only these scan topics (a one-sensor site takes the one given)");

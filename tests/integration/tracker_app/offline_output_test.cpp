@@ -1,0 +1,98 @@
+// laflector-tracker's offline output, byte for byte: the speed and memory
+// work (issue 16: rows streamed to disk, the summary from running
+// statistics, --threads, several --inputs) must not change a single track.
+// The digests below were recorded with the code before that work (main at
+// 480a24a); a change of the tracking itself changes them too: say so in the
+// commit and record the new values.
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "testing/test_util.h"
+
+namespace {
+
+using laflector::testing::binDir;
+using laflector::testing::makeTempDir;
+using laflector::testing::readFile;
+using laflector::testing::runCommand;
+using laflector::testing::sourceDir;
+
+// FNV-1a 64 of a text, as 16 hex digits.
+std::string fnv(const std::string& s) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The summary without what differs between runs and folders (the wall time,
+// scans/s, the input, site and options paths).
+std::string summaryDigest(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    bool skip = false;
+    for (const char* key : {"\"wall_s\"", "\"scans_per_s\"", "\"input\"", "\"site\"", "\"options\""})
+      skip = skip || line.find(key) != std::string::npos;
+    if (!skip) kept += line + "\n";
+  }
+  return fnv(kept);
+}
+
+struct Digests {
+  std::string csv, summary;
+};
+
+Digests trackDigests(const std::string& args, const std::string& dir, const std::string& stem) {
+  const std::string csv = dir + "/" + stem + ".csv", js = dir + "/" + stem + ".json";
+  const auto r = runCommand(binDir() + "/laflector-tracker " + args + " --tracks-csv " + csv + " --summary-json " + js +
+                                " --quiet",
+                            300);
+  EXPECT_EQ(r.exit_code, 0) << args << ": " << r.output;
+  return {fnv(readFile(csv)), summaryDigest(js)};
+}
+
+// The demo's scene (scripts/demo.sh: 4 LiDARs, 6 people, 60 s) with its
+// true site.
+std::string simulateMulti(const std::string& dir) {
+  const auto sim = runCommand(binDir() + "/laflector-sim --scenario multi --run 1 --out " + dir + "/sim", 300);
+  EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  return "--site " + dir + "/sim/site.yaml --input " + dir + "/sim/scans.lcmlog --options " + sourceDir() +
+         "/maps/tracker_sim.yaml";
+}
+
+std::string oneSensorSite(const std::string& dir) {
+  const std::string path = dir + "/one.yaml";
+  std::ofstream(path) << "sensors:\n  - name: lidar\n";
+  return path;
+}
+
+TEST(OfflineOutput, DemoSceneTracksAndSummaryUnchanged) {
+  const std::string dir = makeTempDir("offline_out_demo");
+  const std::string args = simulateMulti(dir);
+  const Digests d = trackDigests(args + " --tracks-png " + dir + "/tracks.png", dir, "tracks");
+  // 13 576 rows, 7 tracks.
+  EXPECT_EQ(d.csv, "7ada6c18b2302334") << "the tracks CSV of the demo scene changed";
+  EXPECT_EQ(d.summary, "2dddf497db3b8430") << "the summary of the demo scene changed:\n"
+                                           << readFile(dir + "/tracks.json");
+  EXPECT_GT(std::filesystem::file_size(dir + "/tracks.png"), 10000u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OfflineOutput, RealRecordingTracksAndSummaryUnchanged) {
+  LAFLECTOR_REQUIRE_DATA(bag, "ros1/stationary_legs_2to4_people.bag");
+  const std::string dir = makeTempDir("offline_out_real");
+  const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag, dir, "tracks");
+  EXPECT_EQ(d.csv, "ef87322a810ca04d") << "the tracks CSV of stationary_legs changed";
+  EXPECT_EQ(d.summary, "8842ea9872c4f148") << "the summary of stationary_legs changed:\n"
+                                           << readFile(dir + "/tracks.json");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
