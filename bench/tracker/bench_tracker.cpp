@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_hall.h"
 #include "sim/rng.h"
 #include "sim/simulate.h"
 #include "tracker_app/offline.h"
@@ -37,94 +38,7 @@ namespace {
 using namespace laflector;
 using Eigen::Vector2d;
 
-constexpr double kWidthM = 40.0, kDepthM = 30.0;
 double g_range_max_m = 50.0;  // --range: every wall of the hall in range by default
-
-// Sensor i of the hall: the four corners first (270 deg, facing the centre),
-// then three along each wall (180 deg, facing in), so the first 1, 4 or 16
-// are a sensible installation of that size.
-sim::SensorSpec hallSensor(int i, int of) {
-  struct Place {
-    double x, y, yaw_deg, fov_deg;
-  };
-  static const Place kPlaces[16] = {
-      {0.2, 0.2, 37, 270},   {39.8, 29.8, -143, 270}, {39.8, 0.2, 143, 270},  {0.2, 29.8, -37, 270},
-      {10, 0.15, 90, 180},   {20, 0.15, 90, 180},     {30, 0.15, 90, 180},    {10, 29.85, -90, 180},
-      {20, 29.85, -90, 180}, {30, 29.85, -90, 180},   {0.15, 7.5, 0, 180},    {0.15, 15, 0, 180},
-      {0.15, 22.5, 0, 180},  {39.85, 7.5, 180, 180},  {39.85, 15, 180, 180},  {39.85, 22.5, 180, 180}};
-  const Place& p = kPlaces[i];
-  sim::SensorSpec s;
-  s.name = "hall_" + std::to_string(i);
-  s.topic = "/" + s.name + "/scan";
-  s.pose = geometry::Pose2(p.x, p.y, geometry::degToRad(p.yaw_deg));
-  s.fov_deg = p.fov_deg;
-  s.resolution_deg = 0.5;
-  s.rate_hz = 15.0;
-  s.phase_s = (1.0 / 15.0) * i / of;  // spread over one period, as unsynchronised sensors are
-  s.range_max_m = g_range_max_m;
-  s.mount_height_m = 0.25;
-  return s;
-}
-
-// People walk between random free points of the hall at 0.7-1.4 m/s and
-// stand 1-5 s at a third of the way-points.
-sim::Scenario makeHall(int sensors, int people, double duration_s, uint64_t seed) {
-  sim::Scenario sc;
-  sc.name = "bench_hall";
-  sc.seed = seed;
-  sc.rng_seed = sim::mixSeed(sim::mixSeed(seed, static_cast<uint64_t>(sensors)), static_cast<uint64_t>(people));
-  sc.duration_s = duration_s;
-  sc.gt_rate_hz = 15.0;
-  sc.description = "benchmark hall";
-  sc.world.name = "bench_hall";
-  sc.world.walls.push_back({{0, 0}, {kWidthM, 0}, {kWidthM, kDepthM}, {0, kDepthM}, {0, 0}});
-  for (int k = 0; k < 6; ++k) {
-    sim::Obstacle pillar;
-    pillar.name = "pillar_" + std::to_string(k);
-    pillar.kind = sim::Obstacle::Kind::kCircle;
-    pillar.center = {10.0 + 10.0 * (k % 3), k < 3 ? 10.0 : 20.0};
-    pillar.radius_m = 0.25;
-    pillar.height_m = 3.0;
-    sc.world.obstacles.push_back(pillar);
-  }
-  for (int i = 0; i < sensors; ++i) sc.sensors.push_back(hallSensor(i, sensors));
-  sim::Rng r(sim::mixSeed(sc.rng_seed, 0x7261));
-  auto freePoint = [&]() {
-    Vector2d p;
-    do p = {r.uniform(1.0, kWidthM - 1.0), r.uniform(1.0, kDepthM - 1.0)};
-    while (sc.world.clearance(p) < 0.6);
-    return p;
-  };
-  for (int id = 1; id <= people; ++id) {
-    sim::Person p;
-    p.id = id;
-    p.gait_phase0_rad = r.uniform(0.0, 2.0 * geometry::kPi);
-    sim::PathBuilder b(freePoint(), 0.0);
-    while (b.time() < duration_s) {
-      Vector2d next = freePoint();
-      // Pillars are thin: step around one by a way-point beside it.
-      for (const auto& o : sc.world.obstacles) {
-        const Vector2d a = b.position(), d = next - a;
-        const double t = std::clamp((o.center - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-        if ((a + t * d - o.center).norm() < 0.6) next = o.center + Vector2d(0.0, 1.0);
-      }
-      b.walkTo(next, r.uniform(0.7, 1.4));
-      if (r.bernoulli(1.0 / 3.0)) b.stand(r.uniform(1.0, 5.0));
-    }
-    p.phases = b.build();
-    sc.people.push_back(p);
-  }
-  return sc;
-}
-
-int64_t procStatusKb(const char* key) {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  const std::string k = std::string(key) + ":";
-  while (std::getline(f, line))
-    if (line.compare(0, k.size(), k) == 0) return std::stoll(line.substr(k.size()));
-  return -1;
-}
 
 int64_t g_process_peak_kb = 0;
 bool g_digest = false;  // --digest (costs time inside the measured update)
@@ -133,16 +47,10 @@ bool g_no_evidence = false;  // --no-evidence: without the site's evidence grid 
 // Resets VmHWM to the current RSS (Linux >= 4.0), so each configuration's peak
 // is its own; the process peak is kept aside.
 bool resetPeakRss() {
-  g_process_peak_kb = std::max(g_process_peak_kb, procStatusKb("VmHWM"));
+  g_process_peak_kb = std::max(g_process_peak_kb, bench::procStatusKb("VmHWM"));
   std::ofstream f("/proc/self/clear_refs");
   f << "5";
   return static_cast<bool>(f);
-}
-
-double threadCpuS() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -171,7 +79,7 @@ struct Row {
 };
 
 Row runOne(int sensors, int people, bool particle, double duration_s, double lead_in_s, uint64_t seed) {
-  const sim::Scenario sc = makeHall(sensors, people, duration_s, seed);
+  const sim::Scenario sc = bench::makeHall(sensors, people, duration_s, seed, g_range_max_m);
   sim::SimOptions so;
   so.lead_in_s = lead_in_s;
   sim::SimOutput sim_out = sim::simulate(sc, so);
@@ -181,7 +89,7 @@ Row runOne(int sensors, int people, bool particle, double duration_s, double lea
   row.sensors = sensors;
   row.people = people;
   row.particle = particle;
-  row.rss_base_kb = procStatusKb("VmRSS");
+  row.rss_base_kb = bench::procStatusKb("VmRSS");
   const auto heap_base_kb = static_cast<int64_t>(mallinfo2().uordblks / 1024);
   resetPeakRss();
   {
@@ -207,11 +115,11 @@ Row runOne(int sensors, int people, bool particle, double duration_s, double lea
     for (const sensors::Scan& scan : sim_out.scans) {
       const int s = pipe.sensorFor(scan);
       measuring = scan.stamp_ns >= measure_from_ns;
-      const double c0 = threadCpuS();
+      const double c0 = bench::threadCpuS();
       const auto t0 = std::chrono::steady_clock::now();
       pipe.addScan(s, scan);
       const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double dc = threadCpuS() - c0;
+      const double dc = bench::threadCpuS() - c0;
       if (!measuring) continue;
       lat_ms.push_back(dt * 1e3);
       cpu_ms.push_back(dc * 1e3);
@@ -228,11 +136,11 @@ Row runOne(int sensors, int people, bool particle, double duration_s, double lea
     row.core_load = cpu_s / duration_s;
     row.wall_over_cpu = cpu_s > 0 ? busy_s / cpu_s : 0;
     row.mean_tracks = confirmed_n ? static_cast<double>(confirmed_sum) / confirmed_n : 0;
-    row.end_growth_kb = procStatusKb("VmRSS") - row.rss_base_kb;
+    row.end_growth_kb = bench::procStatusKb("VmRSS") - row.rss_base_kb;
     row.heap_kb = static_cast<int64_t>(mallinfo2().uordblks / 1024) - heap_base_kb;
     row.digest = digest;
   }
-  row.peak_growth_kb = procStatusKb("VmHWM") - row.rss_base_kb;
+  row.peak_growth_kb = bench::procStatusKb("VmHWM") - row.rss_base_kb;
   return row;
 }
 
@@ -250,7 +158,7 @@ Row runForked(int sensors, int people, bool particle, double duration_s, double 
     int code = 0;
     try {
       Row r = runOne(sensors, people, particle, duration_s, lead_in_s, seed);
-      r.peak_rss_kb = std::max(g_process_peak_kb, procStatusKb("VmHWM"));
+      r.peak_rss_kb = std::max(g_process_peak_kb, bench::procStatusKb("VmHWM"));
       if (write(fd[1], &r, sizeof r) != static_cast<ssize_t>(sizeof r)) code = 2;
     } catch (const std::exception& e) {
       std::cerr << "bench_tracker: " << e.what() << "\n";
@@ -301,12 +209,7 @@ int main(int argc, char** argv) {
                "optimisation changes no result; slows the timed updates)");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (cpu >= 0) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      CPU_SET(cpu, &set);
-      if (sched_setaffinity(0, sizeof(set), &set) != 0) throw std::runtime_error("cannot pin to CPU " + std::to_string(cpu));
-    }
+    bench::pinToCpu(cpu);
     if (model != "kalman" && model != "particle") throw std::runtime_error("--model must be kalman or particle");
     struct Run {
       int sensors, people;

@@ -8,7 +8,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
+#include "common/bounded_queue.h"
 #include "common/error.h"
 #include "common/progress.h"
 #include "common/time.h"
@@ -16,6 +18,7 @@
 #include "platform/platform_poses.h"
 #include "sensors/site_resolver.h"
 #include "tracker_app/bump_guard.h"
+#include "tracker_app/prefetch_source.h"
 #include "tracker_app/recalibrated_site.h"
 #include "tracker_app/track_output.h"
 #include "tracking/fixed_lag_smoother.h"
@@ -102,12 +105,17 @@ class BackgroundSurfaces {
       if (!bg || bg->beams() < 2 || bg->angleIncrementRad() == 0.0f) continue;
       Sensor x;
       x.T_inv = poses[s].inverse();
+      x.c = std::cos(x.T_inv.yaw);  // Pose2::operator* takes them per call
+      x.s = std::sin(x.T_inv.yaw);
       x.angle_min = bg->angleMinRad();
       x.increment = bg->angleIncrementRad();
       x.beams = static_cast<int>(bg->beams());
       x.first.push_back(0);
       for (std::size_t b = 0; b < bg->beams(); ++b) {
-        for (float r : bg->backgroundRanges(b)) x.ranges.push_back(r);
+        for (float r : bg->backgroundRanges(b)) {
+          x.ranges.push_back(r);
+          if (std::isfinite(r)) x.min_m = std::min(x.min_m, static_cast<double>(r)), x.max_m = std::max(x.max_m, static_cast<double>(r));
+        }
         x.first.push_back(x.ranges.size());
       }
       sensors_.push_back(std::move(x));
@@ -115,10 +123,14 @@ class BackgroundSurfaces {
   }
   bool on(const Eigen::Vector2d& p_site) const {
     for (const Sensor& x : sensors_) {
-      const Eigen::Vector2d p = x.T_inv * p_site;
+      // x.T_inv * p_site, as Pose2::operator* computes it.
+      const Eigen::Vector2d p(x.T_inv.x + x.c * p_site.x() - x.s * p_site.y(),
+                              x.T_inv.y + x.s * p_site.x() + x.c * p_site.y());
+      const double rng = p.norm();
+      // No surface of this sensor's within the margin: no beam to look at.
+      if (!(rng > x.min_m - kStaticMarginM - 1e-6 && rng < x.max_m + kStaticMarginM + 1e-6)) continue;
       const int b = x.beamTowards(p);
       if (b < 0) continue;
-      const double rng = p.norm();
       for (int k = std::max(0, b - 1); k <= std::min(x.beams - 1, b + 1); ++k)
         for (std::size_t j = x.first[k]; j < x.first[k + 1]; ++j)
           if (std::isfinite(x.ranges[j]) && std::abs(rng - x.ranges[j]) < kStaticMarginM) return true;
@@ -129,6 +141,8 @@ class BackgroundSurfaces {
  private:
   struct Sensor {
     geometry::Pose2 T_inv;
+    double c = 1, s = 0;  ///< cos, sin of T_inv.yaw
+    double min_m = std::numeric_limits<double>::infinity(), max_m = -std::numeric_limits<double>::infinity();
     float angle_min = 0, increment = 0;
     int beams = 0;
     std::vector<std::size_t> first;  ///< beam b's ranges: [first[b], first[b + 1])
@@ -144,6 +158,67 @@ class BackgroundSurfaces {
     }
   };
   std::vector<Sensor> sensors_;
+};
+
+// The output stage on a thread of its own: the tracker's updates (copied,
+// in batches) are handed to `sink` there in the order they were made.
+class StagedSink {
+ public:
+  using Sink = std::function<void(int64_t, int64_t, const std::vector<tracking::TrackView>&)>;
+  explicit StagedSink(Sink sink) : sink_(std::move(sink)), queue_(16) {
+    batch_.reserve(kBatch);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~StagedSink() {
+    queue_.close();
+    if (thread_.joinable()) thread_.join();
+  }
+  StagedSink(const StagedSink&) = delete;
+  StagedSink& operator=(const StagedSink&) = delete;
+  void push(int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
+    batch_.push_back({stamp_ns, update_seq, tracks});
+    if (batch_.size() >= kBatch) send();
+  }
+  /// Waits until everything pushed is written; rethrows the writer's error.
+  void finish() {
+    send();
+    queue_.close();
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  struct Update {
+    int64_t stamp_ns, update_seq;
+    std::vector<tracking::TrackView> tracks;
+  };
+  static constexpr std::size_t kBatch = 32;
+  void send() {
+    if (batch_.empty()) return;
+    if (!queue_.push(std::move(batch_))) {
+      // The writer stopped on an error: say it now rather than after the whole recording.
+      thread_.join();
+      if (error_) std::rethrow_exception(error_);
+      throw InputError("the output stage stopped");
+    }
+    batch_ = {};
+    batch_.reserve(kBatch);
+  }
+  void run() {
+    try {
+      std::vector<Update> b;
+      while (queue_.pop(b))
+        for (const Update& u : b) sink_(u.stamp_ns, u.update_seq, u.tracks);
+    } catch (...) {
+      error_ = std::current_exception();
+      queue_.close();
+    }
+  }
+  Sink sink_;
+  BoundedQueue<std::vector<Update>> queue_;
+  std::vector<Update> batch_;
+  std::exception_ptr error_;
+  std::thread thread_;
 };
 
 struct Stay {
@@ -284,9 +359,23 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   };
   std::unique_ptr<tracking::FixedLagSmoother> smoother;
   if (o.smooth) smoother = std::make_unique<tracking::FixedLagSmoother>(popt.tracker.smoothing, popt.tracker.motion, emit);
+  auto sink = [&](int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
+    if (smoother) smoother->push(stamp_ns, update_seq, tracks);
+    else emit(stamp_ns, update_seq, tracks);
+  };
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // --threads >= 2: the recording is decoded ahead on a thread of its own
+  // and the outputs (smoother, files, running counts) are written on
+  // another, each stage in order: the same bytes as on one thread.
+  std::unique_ptr<StagedSink> staged;
+  if (threads >= 2) staged = std::make_unique<StagedSink>(sink);
   pipe.on_update = [&](const UpdateEvent& ev) {
-    if (smoother) smoother->push(ev.stamp_ns, ev.update_seq, *ev.tracks);
-    else emit(ev.stamp_ns, ev.update_seq, *ev.tracks);
+    if (staged) staged->push(ev.stamp_ns, ev.update_seq, *ev.tracks);
+    else sink(ev.stamp_ns, ev.update_seq, *ev.tracks);
+  };
+  auto openSource = [&]() -> std::unique_ptr<sensors::ScanSource> {
+    if (threads >= 2) return std::make_unique<PrefetchSource>(open());
+    return open();
   };
   pipe.on_bump = [&](const calibration::BumpEvent& e) {
     onBumpEvent(pipe, e, o.recalibrated_out, o.quiet);
@@ -294,7 +383,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
 
   // Scans to sensors: the rule every app shares (sensors/site_resolver.h; a
   // one-sensor site takes the recording's scan topic whatever it is called).
-  std::unique_ptr<sensors::ScanSource> source = open();
+  std::unique_ptr<sensors::ScanSource> source = openSource();
   sensors::SiteResolver resolver(site, *source, o.topics);
   if (!resolver.note().empty() && !o.quiet) std::cerr << "laflector-tracker: " << resolver.note() << "\n";
   auto sensorOf = [&](const sensors::Scan& scan) { return resolver.sensorFor(scan); };
@@ -334,7 +423,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       }
     }
     source.reset();  // one recording open at a time
-    source = open();
+    source = openSource();
     poser = newPoser();  // the tracking pass reads the scans again from the start
     for (auto& w : watches) w = platform::MotionWatch();  // (verdicts in `moving` stay)
   }
@@ -371,8 +460,10 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     measureScan(s, scan);
     const double f = source->progress();
     if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
+    if (f >= 0 && o.on_progress) o.on_progress(f);
   }
   pipe.flush();
+  if (staged) staged->finish();  // every update written (rethrows the writer's error)
   if (smoother) {
     smoother->flush();
     r.smoother_max_held = static_cast<int64_t>(smoother->maxHeld());

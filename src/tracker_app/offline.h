@@ -57,10 +57,18 @@ struct OfflineOptions {
   bool progress = true;
   bool quiet = false;
   /// Also keep every published row in OfflineResult::track_rows (tests and
-  /// in-process callers that score them). The app (addTrackerFlags) does
-  /// not: its rows go to the files as they are produced and memory stays
-  /// bounded.
+  /// in-process callers that score them). The app (addTrackerFlags) and
+  /// several recordings at once do not: their rows go to the files as they
+  /// are produced and memory stays bounded.
   bool keep_track_rows = true;
+  /// --threads: 1 = the whole run on the calling thread; >= 2 = the
+  /// recording is decoded ahead on a thread of its own and the outputs
+  /// (smoother, files, running counts) are written on another, each stage
+  /// in order: the same bytes out for any count. 0 = the machine's cores.
+  int threads = 1;
+  /// Called with the fraction of the recording read (each pass), on the
+  /// thread that runs the job (several recordings at once: one bar).
+  std::function<void(double)> on_progress;
 };
 
 struct SensorSummary {

@@ -45,11 +45,10 @@ char* putFixed(char* p, char* end, double v, int precision) {
 }  // namespace
 
 const std::string& TracksCsvWriter::sensorsOf(uint64_t mask, const site::Site& site) {
-  for (const auto& [m, text] : sensor_lists_)
-    if (m == mask) return text;
-  if (sensor_lists_.size() >= 64) sensor_lists_.clear();  // a bounded cache
-  sensor_lists_.emplace_back(mask, sensorList(mask, site, "|"));
-  return sensor_lists_.back().second;
+  auto it = sensor_lists_.find(mask);
+  if (it != sensor_lists_.end()) return it->second;
+  if (sensor_lists_.size() >= 4096) sensor_lists_.clear();  // a bounded cache
+  return sensor_lists_.emplace(mask, sensorList(mask, site, "|")).first->second;
 }
 
 void TracksCsvWriter::write(int64_t stamp_ns, const std::vector<tracking::TrackView>& tracks, const site::Site& site) {

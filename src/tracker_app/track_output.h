@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "site/site.h"
@@ -35,7 +36,7 @@ class TracksCsvWriter {
   std::ofstream out_;
   bool include_coasting_;
   int64_t rows_ = 0;
-  std::vector<std::pair<uint64_t, std::string>> sensor_lists_;
+  std::unordered_map<uint64_t, std::string> sensor_lists_;
 };
 
 /// One row of a tracks CSV as read back.

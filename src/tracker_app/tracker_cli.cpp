@@ -1,21 +1,41 @@
 #include "tracker_app/tracker_cli.h"
 
 #include <csignal>
+#include <filesystem>
+#include <iostream>
 
 #include <CLI/CLI.hpp>
+
+#include "common/error.h"
+#include "tracker_app/offline_batch.h"
 
 namespace laflector::tracker_app {
 
 namespace {
 std::atomic<bool> g_stop{false};
+// A folder that is not itself a recording (a ROS 2 bag) and holds one.
+bool isFolderOfRecordings(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec) || sensors::detectFormat(path) != sensors::RecordingFormat::kUnknown)
+    return false;
+  for (const auto& e : std::filesystem::directory_iterator(path, ec))
+    if (sensors::detectFormat(e.path().string()) != sensors::RecordingFormat::kUnknown) return true;
+  return false;
+}
 extern "C" void onStopSignal(int) { g_stop.store(true); }
 }  // namespace
 
 void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
   OfflineOptions& o = a.offline;
+  o.threads = 0;  // the app's default: every core
   o.keep_track_rows = false;  // the rows are in the files: memory independent of the recording's length
   app.add_option("--site", o.site_path, "site file (sensors, poses)")->required();
-  app.add_option("--input", o.input, "recording: ROS 1 bag, ROS 2 bag folder, MRPT rawlog or LCM log");
+  app.add_option("--input", a.inputs,
+                 "recording: ROS 1 bag, ROS 2 bag folder, MRPT rawlog or LCM log; several (or a folder of them): "
+                 "one output of each kind per recording, OUT_<name>.ext, tracked in parallel");
+  app.add_option("--threads", o.threads,
+                 "offline: threads (default: the machine's cores; 1 = one thread); the same output for any count")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--topic", o.topics, "read only these scan topics (a one-sensor site takes the one given)");
   app.add_option("--tracks-csv", o.tracks_csv, "output CSV t,track_id,x,y,vx,vy,...");
   app.add_option("--summary-json", o.summary_json, "output summary JSON");
@@ -49,9 +69,24 @@ void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
 }
 
 void runTrackerApp(TrackerAppArgs a) {
-  const OfflineOptions& o = a.offline;
+  OfflineOptions& o = a.offline;
   if (!a.run_live) {
-    runOfflineFile(o);
+    // One --input that is a recording (or nothing, or a folder with no
+    // recording in it: the errors as always): the job as always. Several,
+    // or a folder of recordings: one output each.
+    const bool batch = a.inputs.size() > 1 || (a.inputs.size() == 1 && isFolderOfRecordings(a.inputs[0]));
+    if (!batch) {
+      o.input = a.inputs.empty() ? std::string() : a.inputs.front();
+      runOfflineFile(o);
+      return;
+    }
+    const std::vector<std::string> recordings = expandInputs(a.inputs);
+    if (o.site_path.empty()) throw ConfigError("--site is required");
+    if (o.tracks_csv.empty()) throw ConfigError("--tracks-csv is required");
+    int failed = 0;
+    for (const BatchRow& r : runOfflineBatch(o, recordings, std::cout)) failed += r.ok ? 0 : 1;
+    if (failed > 0)
+      throw InputError(std::to_string(failed) + " of " + std::to_string(recordings.size()) + " recordings failed");
     return;
   }
   LiveOptions& l = a.live;

@@ -78,13 +78,20 @@ void TrackerPipeline::refreshSiteHull(int64_t now_ns) {
     for (std::size_t k = 0; k < ranges.size(); ++k) ranges[k] = bg->nearestBackground(k);
     const double inc = std::abs(static_cast<double>(bg->angleIncrementRad()));
     const int w = inc > 0 ? std::max(2, static_cast<int>(kHullMedianRad / inc)) : 2;
+    // The window slides one beam at a time, kept sorted (its median is the
+    // same order statistic nth_element gave, for a tenth of the work).
     std::vector<float> win;
+    const int n = static_cast<int>(ranges.size());
+    auto finite = [&](int k) { return k >= 0 && k < n && std::isfinite(ranges[k]); };
+    for (int k = -w; k <= w; ++k)
+      if (finite(k)) win.insert(std::upper_bound(win.begin(), win.end(), ranges[k]), ranges[k]);
     for (std::size_t b = 0; b < bg->beams(); ++b) {
-      win.clear();
-      for (int k = static_cast<int>(b) - w; k <= static_cast<int>(b) + w; ++k)
-        if (k >= 0 && k < static_cast<int>(ranges.size()) && std::isfinite(ranges[k])) win.push_back(ranges[k]);
+      if (b > 0) {
+        const int out = static_cast<int>(b) - w - 1, in = static_cast<int>(b) + w;
+        if (finite(out)) win.erase(std::lower_bound(win.begin(), win.end(), ranges[out]));
+        if (finite(in)) win.insert(std::upper_bound(win.begin(), win.end(), ranges[in]), ranges[in]);
+      }
       if (win.size() <= static_cast<std::size_t>(w)) continue;  // mostly no return around: no surface
-      std::nth_element(win.begin(), win.begin() + static_cast<std::ptrdiff_t>(win.size() / 2), win.end());
       const float range = win[win.size() / 2];
       const double a = bg->angleMinRad() + static_cast<double>(b) * bg->angleIncrementRad();
       const Eigen::Vector2d p = poses[s] * Eigen::Vector2d(range * std::cos(a), range * std::sin(a));

@@ -95,4 +95,71 @@ TEST(OfflineOutput, RealRecordingTracksAndSummaryUnchanged) {
   std::filesystem::remove_all(dir);
 }
 
+// --threads N: the recording decoded on a thread of its own, the outputs
+// written on another; the bytes out do not depend on N.
+TEST(OfflineOutput, SameBytesForAnyThreadCount) {
+  const std::string dir = makeTempDir("offline_out_threads");
+  const std::string sim = simulateMulti(dir);
+  for (const char* n : {"1", "2", "4"}) {
+    const Digests d = trackDigests(sim + " --threads " + n, dir, std::string("multi_") + n);
+    EXPECT_EQ(d.csv, "7ada6c18b2302334") << "demo scene, --threads " << n;
+    EXPECT_EQ(d.summary, "2dddf497db3b8430") << "demo scene, --threads " << n;
+  }
+  if (const std::string bag = laflector::testing::dataFile("ros1/stationary_legs_2to4_people.bag"); !bag.empty()) {
+    for (const char* n : {"1", "2", "4"}) {
+      const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag + " --threads " + n, dir,
+                                     std::string("legs_") + n);
+      EXPECT_EQ(d.csv, "ef87322a810ca04d") << "stationary_legs, --threads " << n;
+      EXPECT_EQ(d.summary, "8842ea9872c4f148") << "stationary_legs, --threads " << n;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Several --input (or a folder): one output of each kind per recording,
+// OUT_<name>.ext, each the same bytes as the recording tracked alone; a
+// table with a row per recording; a recording that fails fails the run
+// (exit 1) but not the others.
+TEST(OfflineOutput, SeveralInputsGiveOneOutputEachAsIfTrackedAlone) {
+  const std::string dir = makeTempDir("offline_out_batch");
+  const auto sim = runCommand(binDir() + "/laflector-sim --scenario two --run 1 --duration 15 --out " + dir + "/sim", 300);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string site = dir + "/sim/site.yaml";
+  // Alone, one thread.
+  const Digests lcm = trackDigests("--site " + site + " --input " + dir + "/sim/scans.lcmlog --threads 1", dir, "lcm");
+  const Digests bag = trackDigests("--site " + site + " --input " + dir + "/sim/scans.bag --threads 1", dir, "bag");
+  // The folder: its three recordings (the empty-site one too), two at once.
+  std::filesystem::create_directories(dir + "/out");
+  std::filesystem::create_directories(dir + "/two");
+  const auto r = runCommand(binDir() + "/laflector-tracker --site " + site + " --input " + dir + "/sim --tracks-csv " +
+                                dir + "/out/tracks.csv --summary-json " + dir + "/out/summary.json --threads 2 --quiet",
+                            300);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(fnv(readFile(dir + "/out/tracks_scans.lcmlog.csv")), lcm.csv);
+  EXPECT_EQ(summaryDigest(dir + "/out/summary_scans.lcmlog.json"), lcm.summary);
+  EXPECT_EQ(fnv(readFile(dir + "/out/tracks_scans.bag.csv")), bag.csv);
+  EXPECT_EQ(summaryDigest(dir + "/out/summary_scans.bag.json"), bag.summary);
+  EXPECT_NE(readFile(dir + "/out/tracks_empty_scans.csv").rfind("t,track_id,x,y,vx,vy,", 0), std::string::npos);
+  EXPECT_NE(r.output.find("| scans.lcmlog | "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 of 3 recordings tracked, 2 at once"), std::string::npos) << r.output;
+  // Two --input, one of them broken: the good one is written, the run fails naming the other.
+  std::ofstream(dir + "/broken.lcmlog") << "not a log";
+  const auto bad = runCommand(binDir() + "/laflector-tracker --site " + site + " --input " + dir +
+                                  "/sim/scans.lcmlog --input " + dir + "/broken.lcmlog --tracks-csv " + dir +
+                                  "/two/t.csv --quiet",
+                              300);
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("| broken | | | | | | | failed: "), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("1 of 2 recordings failed"), std::string::npos) << bad.output;
+  EXPECT_EQ(fnv(readFile(dir + "/two/t_sim_scans.csv")), lcm.csv);
+  // One recording given twice: refused before anything runs.
+  const auto twice = runCommand(binDir() + "/laflector-tracker --site " + site + " --input " + dir +
+                                    "/sim/scans.lcmlog --input " + dir + "/sim/scans.lcmlog --tracks-csv " + dir +
+                                    "/t.csv --quiet",
+                                60);
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_NE(twice.output.find("would both write outputs named 'scans.lcmlog'"), std::string::npos) << twice.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
