@@ -34,6 +34,8 @@ EvidenceGridOptions EvidenceGridOptions::fromMap(StrictMap& m) {
   o.static_max_free_fraction = m.get<double>("static_max_free_fraction", o.static_max_free_fraction);
   o.static_radius_m = m.get<double>("static_radius_m", o.static_radius_m);
   o.seen_free_min = m.get<int>("seen_free_min", o.seen_free_min);
+  o.observed_min = m.get<int>("observed_min", o.observed_min);
+  o.observed_radius_m = m.get<double>("observed_radius_m", o.observed_radius_m);
   m.finish();
   o.validate(m.where());
   return o;
@@ -56,6 +58,8 @@ void EvidenceGridOptions::validate(const std::string& where) const {
     fail("static_max_free_fraction must be in [0, 1]");
   if (!(static_radius_m >= 0.0 && static_radius_m <= 2.0)) fail("static_radius_m must be in [0, 2]");
   if (seen_free_min < 1) fail("seen_free_min must be >= 1");
+  if (observed_min < 1) fail("observed_min must be >= 1");
+  if (!(observed_radius_m >= 0.0 && observed_radius_m <= 5.0)) fail("observed_radius_m must be in [0, 5]");
 }
 
 struct EvidenceGrid::Impl {
@@ -259,6 +263,31 @@ bool EvidenceGrid::isStatic(const Eigen::Vector2d& p) const {
 }
 
 bool EvidenceGrid::seenFree(const Eigen::Vector2d& p) const { return freeHits(p) >= options_.seen_free_min; }
+
+bool EvidenceGrid::observedEnough(const Eigen::Vector2d& p) const {
+  // The cells within observed_radius_m of p: a ray's free evidence stops
+  // free_margin_m short of its return and only every beam_step-th beam is
+  // inserted, so the cells of a surface and just in front of or behind it
+  // (where a detection on it is centred) are observed by their neighbours.
+  const Impl& g = *impl_;
+  int cx, cy;
+  if (!g.cellOf(p, cx, cy)) return false;
+  const double res = g.grid.getResolution();
+  const int k = static_cast<int>(std::ceil(options_.observed_radius_m / res));
+  const double reach2 = std::pow(options_.observed_radius_m / res, 2);
+  int n = 0;
+  for (int y = std::max(0, cy - k); y <= std::min(g.ny() - 1, cy + k); ++y)
+    for (int x = std::max(0, cx - k); x <= std::min(g.nx() - 1, cx + k); ++x) {
+      const double dx = x - cx, dy = y - cy;
+      if (dx * dx + dy * dy > reach2) continue;
+      const auto& c = g.cells[g.index(x, y)];
+      n += static_cast<int>(c.occ) + static_cast<int>(c.free);
+      if (n >= options_.observed_min) return true;
+    }
+  return false;
+}
+
+bool EvidenceGrid::neverSeenFree(const Eigen::Vector2d& p) const { return observedEnough(p) && !seenFree(p); }
 
 double EvidenceGrid::occupancy(const Eigen::Vector2d& p) const {
   int cx, cy;

@@ -76,6 +76,14 @@ struct EvidenceGridOptions {
   double static_radius_m = 0.05;
   /// seenFree(p): the cell of p was seen free in at least this many scans.
   int seen_free_min = 2;
+  /// neverSeenFree(p) is a verdict only where the grid has looked: the cells
+  /// within observed_radius_m of p hold at least observed_min observations
+  /// (rays through them or ending in them; the cells of a surface and just
+  /// in front of it get few rays of their own). Where the grid has hardly
+  /// looked (a live start, a viewer without the warm-up pass, sensors that
+  /// send only detections) space was not "never seen free", it was not seen.
+  int observed_min = 10;
+  double observed_radius_m = 0.5;  ///< [m]
 
   static EvidenceGridOptions fromMap(StrictMap& m);
   /// Throws ConfigError when a value is out of range; `where` names the source.
@@ -104,6 +112,12 @@ class EvidenceGrid {
   /// The cell of p was seen free (a ray passed through it) at least
   /// seen_free_min times.
   bool seenFree(const Eigen::Vector2d& p_site) const;
+  /// The cells within observed_radius_m of p hold at least observed_min
+  /// observations (rays through them or ending in them).
+  bool observedEnough(const Eigen::Vector2d& p_site) const;
+  /// The verdict "space never seen free": observedEnough(p) and not
+  /// seenFree(p). False for a cell not observed enough to tell.
+  bool neverSeenFree(const Eigen::Vector2d& p_site) const;
   /// MRPT's p(occupied) of p's cell; 0.5 unknown or outside.
   double occupancy(const Eigen::Vector2d& p_site) const;
   /// Occupied and free observations of p's cell (0 outside).

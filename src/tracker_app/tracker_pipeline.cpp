@@ -33,13 +33,11 @@ class EvidenceView : public tracking::StaticEvidence {
  public:
   explicit EvidenceView(const mapping::EvidenceGrid& g) : g_(g) {}
   bool isStatic(const Eigen::Vector2d& p) const override { return g_.isStatic(p); }
-  // "Never seen free" is evidence only once the grid has seen the site for a
-  // while (kMinInsertions scans): a live start or a viewer without the
-  // warm-up pass, and sensors that send only detections, give no verdict.
-  bool seenFree(const Eigen::Vector2d& p) const override {
-    return g_.scansInserted() < kMinInsertions || g_.seenFree(p);
-  }
-  static constexpr int64_t kMinInsertions = 10;
+  // "Never seen free" is evidence only where the grid has observed the cell
+  // often enough (EvidenceGrid::neverSeenFree): a live start, a viewer
+  // without the warm-up pass and sensors that send only detections give no
+  // verdict where they have not looked.
+  bool seenFree(const Eigen::Vector2d& p) const override { return !g_.neverSeenFree(p); }
 
  private:
   const mapping::EvidenceGrid& g_;

@@ -12,7 +12,8 @@ class StaticEvidence {
   virtual ~StaticEvidence() = default;
   /// p (site frame) is on a surface that is always there (static structure).
   virtual bool isStatic(const Eigen::Vector2d& p_site) const = 0;
-  /// p's cell has been seen free (a beam passed through it).
+  /// p's cell has been seen free (a beam passed through it), or has not been
+  /// observed often enough to say it never was (no verdict: not evidence).
   virtual bool seenFree(const Eigen::Vector2d& p_site) const = 0;
 };
 

@@ -8,6 +8,7 @@
 #include "analytics/export.h"
 #include "common/error.h"
 #include "common/progress.h"
+#include "view/people_check.h"
 #include "view/view.h"
 #include "view/view_output.h"
 
@@ -63,8 +64,11 @@ int64_t runWindow(Renderer& r, const RenderJob& job, const ViewOptions& vo, doub
 }  // namespace
 
 RenderResult runView(const RenderJob& job) {
-  if (job.video_out.empty() && job.snapshots_dir.empty() && job.snapshot.empty() && !job.window)
-    throw ConfigError("nothing to do: give --render OUT.mp4, --snapshot OUT.png, --snapshots DIR or --window");
+  if (job.video_out.empty() && job.snapshots_dir.empty() && job.snapshot.empty() && !job.window &&
+      !job.check_people && job.save_tracks.empty())
+    throw ConfigError(
+        "nothing to do: give --render OUT.mp4, --snapshot OUT.png, --snapshots DIR, --window, --save-tracks or "
+        "--check-people");
   if (!job.snapshots_dir.empty() && !(job.snapshot_every_s > 0)) throw ConfigError("--snapshot-every must be > 0");
   if (!(job.view.fps > 0) || !(job.view.speed > 0)) throw ConfigError("--fps and --speed must be > 0");
   if (job.live) return runLiveView(job);
@@ -79,6 +83,15 @@ RenderResult runView(const RenderJob& job) {
   res.scans = static_cast<int64_t>(rec.scans.size());
   res.tracks = static_cast<int64_t>(rec.tracks.tracks.size());
   res.tracks_computed = rec.tracks_computed;
+  if (job.check_people) {
+    const PeopleCheck c = checkPeople(site, rec, job.view);
+    res.people_drawn = c.drawn;
+    res.people_unexplained = c.unexplained;
+    res.longest_unexplained_s = c.longest_unexplained_s;
+    res.longest_unexplained_track = c.longest_track;
+    res.longest_unexplained_from_s = c.longest_from_s - rec.t_begin_s;
+  }
+  if (job.video_out.empty() && job.snapshots_dir.empty() && job.snapshot.empty() && !job.window) return res;
   ViewOptions vo = job.view;
   vo.width_px += vo.width_px % 2;
   vo.height_px += vo.height_px % 2;

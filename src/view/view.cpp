@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +16,7 @@
 #include "sensors/scan_source.h"
 #include "sensors/site_resolver.h"
 #include "tracker_app/tracker_pipeline.h"
+#include "tracking/fixed_lag_smoother.h"
 
 namespace laflector::view {
 namespace {
@@ -59,18 +61,23 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   so.topics = o.topics;
   auto source = sensors::openRecording(path, so);
   sensors::SiteResolver resolver(site, *source, o.topics);  // the rule every app shares
+  // The tracker's people (laflector-tracker's defaults): the same options,
+  // the warm-up pass over the whole recording (backgrounds and the evidence
+  // grid learnt first), the same fixed-lag smoother over its output.
   tracker_app::PipelineOptions popt;
   popt.reorder_window_s = 0.5;
   tracker_app::TrackerPipeline pipe(site, popt);
   if (!pipe.referenceNote().empty()) std::cerr << "laflector-view: " << pipe.referenceNote() << "\n";
   const auto poses = site::sensorPoses(site);
   analytics::TrackSetBuilder builder;
-  pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {
-    for (const auto& t : *ev.tracks) {
+  std::map<int64_t, double> last_seen_s;  // per track: when a detection last fed it
+  auto emit = [&](int64_t stamp_ns, int64_t, const std::vector<tracking::TrackView>& tracks) {
+    for (const auto& t : tracks) {
       if (!tracking::isPublished(t.state)) continue;  // coasting: no return, not hidden: nobody
+      last_seen_s[t.id] = nsToSeconds(t.last_seen_ns);
       analytics::TrackSample s;
       s.occluded = t.state == tracking::TrackState::kOccluded;
-      s.t_s = nsToSeconds(ev.stamp_ns);
+      s.t_s = nsToSeconds(stamp_ns);
       s.x_m = t.x(0);
       s.y_m = t.x(1);
       s.vx_mps = t.x(2);
@@ -78,32 +85,54 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
       builder.add(t.id, s);
     }
   };
+  tracking::FixedLagSmoother smoother(popt.tracker.smoothing, popt.tracker.motion, emit);
+  pipe.on_update = [&](const tracker_app::UpdateEvent& ev) { smoother.push(ev.stamp_ns, ev.update_seq, *ev.tracks); };
   Progress progress("reading " + std::filesystem::path(path).filename().string(), 1000, o.progress);
   sensors::Scan scan;
   while (source->next(scan)) {
-    const int k = resolver.sensorFor(scan);
-    rec.sensor.push_back(k);
+    rec.sensor.push_back(resolver.sensorFor(scan));
+    rec.scans.push_back(scan);
+    const double f = source->progress();
+    if (f >= 0) progress.update(static_cast<int64_t>(f * 500));
+  }
+  if (popt.detector.use_background)
+    for (std::size_t k = 0; k < rec.scans.size(); ++k)
+      if (rec.sensor[k] >= 0) pipe.warmUp(rec.sensor[k], rec.scans[k]);
+  for (std::size_t k = 0; k < rec.scans.size(); ++k) {
+    const int s = rec.sensor[k];
     std::vector<Eigen::Vector2d> moving;
-    if (k >= 0) {
-      pipe.addScan(k, scan);
-      if (const auto* det = pipe.detector(k)) {
-        const auto& T = poses[static_cast<std::size_t>(k)];
+    if (s >= 0) {
+      pipe.addScan(s, rec.scans[k]);
+      if (const auto* det = pipe.detector(s)) {
+        const auto& T = poses[static_cast<std::size_t>(s)];
         for (const auto& p : det->movingPoints()) moving.push_back(T * p);
       }
     }
     rec.moving.push_back(std::move(moving));
-    rec.scans.push_back(scan);
-    const double f = source->progress();
-    if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
+    progress.update(500 + static_cast<int64_t>(500 * (k + 1) / rec.scans.size()));
   }
   pipe.flush();
+  smoother.flush();
   progress.finish();
   if (rec.scans.empty()) throw InputError(path + ": no scans");
-  std::stable_sort(rec.scans.begin(), rec.scans.end(), [](const sensors::Scan& a, const sensors::Scan& b) {
-    return a.stamp_ns < b.stamp_ns;
+  // Time order for drawing, sensor and moving points kept aligned with the
+  // scans (sources yield time order already; this only matters for odd inputs).
+  std::vector<std::size_t> order(rec.scans.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return rec.scans[a].stamp_ns < rec.scans[b].stamp_ns;
   });
-  // Keep sensor/moving aligned with the sorted scans: sources yield time
-  // order already; the stable sort only matters for odd inputs.
+  if (!std::is_sorted(order.begin(), order.end())) {
+    Recording sorted;
+    for (std::size_t k : order) {
+      sorted.scans.push_back(std::move(rec.scans[k]));
+      sorted.sensor.push_back(rec.sensor[k]);
+      sorted.moving.push_back(std::move(rec.moving[k]));
+    }
+    rec.scans = std::move(sorted.scans);
+    rec.sensor = std::move(sorted.sensor);
+    rec.moving = std::move(sorted.moving);
+  }
   bool known = false;
   for (int s : rec.sensor) known |= s >= 0;
   if (!known) {
@@ -117,8 +146,28 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   } else {
     rec.tracks = builder.build();
     rec.tracks_computed = true;
+    // A track's last rows after it was last seen, not hidden, are the
+    // tracker's coasting before it gives up (the person left the view):
+    // nobody is drawn there.
+    for (auto& tr : rec.tracks.tracks) {
+      const auto it = last_seen_s.find(tr.id);
+      if (it == last_seen_s.end()) continue;
+      while (tr.samples.size() > 1 && !tr.samples.back().occluded && tr.samples.back().t_s > it->second + 1e-6)
+        tr.samples.pop_back();
+    }
   }
   return rec;
+}
+
+ViewOptions drawingOptions(const Recording& rec, const ViewOptions& o) {
+  ViewOptions d = o;
+  if (rec.tracks_computed) {
+    // One sample per tracker update: a gap is a track not published (coasting
+    // unseen, in clear view), not a sparse CSV.
+    d.max_gap_s = std::min(d.max_gap_s, kComputedMaxGapS);
+    d.hold_s = std::min(d.hold_s, kComputedHoldS);
+  }
+  return d;
 }
 
 std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t, const ViewOptions& o) {
@@ -251,7 +300,7 @@ struct Renderer::Impl {
       f.sensor_state[static_cast<std::size_t>(rec->sensor[k])].clear();
       f.moving.insert(f.moving.end(), rec->moving[k].begin(), rec->moving[k].end());
     }
-    f.tracks = tracksAt(rec->tracks, t, opt);
+    f.tracks = tracksAt(rec->tracks, t, drawingOptions(*rec, opt));
     // Counts: line crossings accumulate in time order; seeking back restarts.
     if (t < counter_t) counter = std::make_unique<analytics::LiveCounter>(site);
     counter_t = t;

@@ -73,6 +73,14 @@ plot::Bounds viewBounds(const site::Site& site, const std::vector<const sensors:
                         const std::vector<geometry::Pose2>& poses, const std::vector<Eigen::Vector2d>& points,
                         const ViewOptions& options);
 
+/// Drawing options for `rec`'s tracks: for tracks the viewer computed (one
+/// sample per tracker update) samples are joined across at most
+/// kComputedMaxGapS and a track is drawn kComputedHoldS past its last one;
+/// a tracks CSV keeps o.max_gap_s / o.hold_s.
+constexpr double kComputedMaxGapS = 0.35;
+constexpr double kComputedHoldS = 0.15;
+ViewOptions drawingOptions(const Recording& rec, const ViewOptions& o);
+
 /// Tracks present at t_s (interpolated), with their trails.
 std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t_s, const ViewOptions& o);
 
@@ -156,6 +164,9 @@ struct RenderJob {
   double stale_after_s = 1.0;  ///< a sensor silent this long is drawn STALE [s]
   double warmup_s = 2.0;       ///< wait this long for every sensor's first scan to fix the view [s]
   std::vector<double> bounds_m;  ///< optional fixed view: xmin, ymin, xmax, ymax [m]
+  /// --check-people: check every frame's people against the scans
+  /// (view/people_check.h) and report it; alone, nothing else needs doing.
+  bool check_people = false;
 };
 
 struct RenderResult {
@@ -168,6 +179,13 @@ struct RenderResult {
   int64_t messages = 0;         ///< LCM messages handled (scans, TRACKS, ...)
   int64_t tracks_messages = 0;  ///< TRACKS messages
   int64_t local_updates = 0;    ///< updates of the viewer's own tracker
+  /// --check-people: people drawn, and of them without a return nearby or
+  /// an occluder (view/people_check.h), the longest such stretch [s].
+  int64_t people_drawn = 0;
+  int64_t people_unexplained = 0;
+  double longest_unexplained_s = 0.0;
+  int64_t longest_unexplained_track = -1;
+  double longest_unexplained_from_s = 0.0;  ///< seconds from the recording's start
 };
 
 /// Live mode of runView (job.live): LCM in, frames out until duration_s

@@ -19,6 +19,8 @@ void addViewFlags(CLI::App& app, RenderJob& j) {
   app.add_option("--snapshots", j.snapshots_dir, "folder for PNG snapshots");
   app.add_option("--snapshot-every", j.snapshot_every_s, "seconds of recording between snapshots");
   app.add_option("--save-tracks", j.save_tracks, "write the tracks drawn as CSV (t,track_id,x,y,vx,vy)");
+  app.add_flag("--check-people", j.check_people,
+               "check that every person drawn has a return within 0.35 m or something in front of them (if hidden)");
   app.add_flag("--window", j.window, "interactive window (space, arrows, ,/., Home/End, +/-, t, w, p, q)");
   app.add_option("--screenshot", j.screenshot, "window: also save the first frame shown");
   app.add_option("--exit-after-frames", j.exit_after_frames, "close after N frames");

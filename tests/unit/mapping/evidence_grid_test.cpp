@@ -40,6 +40,41 @@ struct Room {
   }
 };
 
+// "Never seen free" is a verdict only where the grid has looked (observed_min
+// observations within observed_radius_m): not at a start, not in space no
+// ray went near; on a wall once its neighbourhood has been observed, never on
+// the floor rays pass through.
+TEST(EvidenceGrid, NeverSeenFreeIsAVerdictOnlyWhereTheGridHasLooked) {
+  Room room;
+  room.options.beam_step = 8;
+  EvidenceGrid grid(room.options);
+  const Eigen::Vector2d wall(3.0, 4.0), floor(3.0, 0.0), outside(3.0, 7.0);
+  EXPECT_FALSE(grid.neverSeenFree(wall));  // empty grid: no verdict anywhere
+  EXPECT_FALSE(grid.observedEnough(wall));
+  int first_verdict = -1;
+  for (int k = 0; k < 20; ++k) {
+    const sensors::Scan sc = room.scan(k);
+    room.bg.update(sc);
+    grid.insertScan(0, sc, geometry::Pose2(), &room.bg);
+    if (first_verdict < 0 && grid.neverSeenFree(wall)) first_verdict = k;
+  }
+  // Within the first insertions of every 8th beam the wall point's 0.5 m
+  // neighbourhood holds 10 observations.
+  EXPECT_GE(first_verdict, 0);
+  EXPECT_LE(first_verdict, 4);
+  EXPECT_TRUE(grid.observedEnough(wall));
+  EXPECT_TRUE(grid.neverSeenFree(wall));
+  EXPECT_TRUE(grid.observedEnough(floor));
+  EXPECT_FALSE(grid.neverSeenFree(floor));  // seen free
+  EXPECT_FALSE(grid.observedEnough(outside));  // 3 m behind the wall: no ray went near
+  EXPECT_FALSE(grid.neverSeenFree(outside));
+  // A stricter verdict needs more observations.
+  room.options.observed_min = 100000;
+  EvidenceGrid strict(room.options);
+  for (int k = 0; k < 20; ++k) strict.insertScan(0, room.scan(k), geometry::Pose2(), &room.bg);
+  EXPECT_FALSE(strict.neverSeenFree(wall));
+}
+
 TEST(EvidenceGrid, ADarkWallThatReturnsInHalfTheScansIsStaticAndTheFloorIsFree) {
   Room room;
   EvidenceGrid grid(room.options);
