@@ -125,6 +125,11 @@ ClearMotResult computeClearMot(const Sequence& seq, const MatchOptions& options)
     else if (ratio < 0.2) ++r.mostly_lost;
     else ++r.partially_tracked;
   }
+  // Tracks never paired with anyone in any scored frame.
+  std::vector<char> matched(seq.track_ids.size(), 0);
+  for (std::size_t fi = 0; fi < seq.frames.size(); ++fi)
+    for (const FrameMatch& fm : r.frame_matches[fi]) matched[static_cast<std::size_t>(seq.frames[fi].trk[fm.trk_slot])] = 1;
+  for (char m : matched) r.unmatched_tracks += m ? 0 : 1;
   return r;
 }
 

@@ -61,6 +61,9 @@ struct ClearMotResult {
   int mostly_tracked = 0;       ///< persons matched in >= 80% of their frames
   int partially_tracked = 0;
   int mostly_lost = 0;          ///< persons matched in < 20% of their frames
+  /// Tracks with a row in some scored frame that are never paired with a
+  /// person in any frame: false tracks (a ghost, or someone not in the GT).
+  int64_t unmatched_tracks = 0;
   std::vector<PersonTrackStats> persons;            ///< by dense person index
   std::vector<IdSwitch> switches;                   ///< every ID switch, in time order
   std::vector<std::vector<FrameMatch>> frame_matches;  ///< by frame

@@ -169,6 +169,24 @@ ReadResult<DetectionSample> readDetectionsCsv(const std::string& path) {
   return r;
 }
 
+ReadResult<PoseSample> readPlatformPosesCsv(const std::string& path) {
+  HeaderCsv csv(path, "platform poses", {"t", "x", "y", "yaw_rad"});
+  ReadResult<PoseSample> r{{}, SkipCounter(path)};
+  while (csv.next()) {
+    PoseSample s;
+    s.t_s = csv.number("t");
+    s.p = {csv.number("x"), csv.number("y")};
+    s.yaw_rad = csv.number("yaw_rad");
+    if (skipNonFinite(r.skips, csv.at(), s.t_s, s.p)) continue;
+    if (!std::isfinite(s.yaw_rad)) {
+      r.skips.skip("non-finite yaw", csv.at());
+      continue;
+    }
+    r.samples.push_back(std::move(s));
+  }
+  return r;
+}
+
 ReadResult<LabelSample> readLabelsCsv(const std::string& path) {
   std::ifstream f = openOrThrow(path, "labels");
   ReadResult<LabelSample> r{{}, SkipCounter(path)};

@@ -27,6 +27,9 @@ ReadResult<GtSample> readGroundTruthCsv(const std::string& path);
 ReadResult<TrackSample> readTracksCsv(const std::string& path);
 /// Detections CSV: header with at least `t,x,y`; `sensor`, `score` read when present.
 ReadResult<DetectionSample> readDetectionsCsv(const std::string& path);
+/// Platform poses CSV (laflector-tracker --platform-poses-csv): header with
+/// at least `t,x,y,yaw_rad`.
+ReadResult<PoseSample> readPlatformPosesCsv(const std::string& path);
 /// Label CSV without header: `scan_stamp_ns, tag, x, y` and any further
 /// columns (e.g. `bag_time_ns`). A first line whose first field is not an
 /// integer is taken as a header and skipped.

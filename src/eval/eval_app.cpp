@@ -9,6 +9,7 @@
 #include "eval/csv_io.h"
 #include "eval/detection_eval.h"
 #include "eval/held_apart_split.h"
+#include "eval/platform_frame.h"
 #include "eval/plot.h"
 #include "eval/lcm_io.h"
 
@@ -20,6 +21,11 @@ void addEvalFlags(CLI::App& app, EvalAppArgs& a) {
       "or detections against labelled positions (precision/recall).");
   app.add_option("--gt", a.gt, "ground truth CSV (t,person_id,x,y) or LCM log (GROUND_TRUTH)");
   app.add_option("--tracks", a.tracks, "tracks CSV (t,track_id,x,y,vx,vy) or LCM log (TRACKS)");
+  app.add_option("--gt-labels", a.gt_labels,
+                 "a label CSV (scan_stamp_ns,id,x,y[,...], no header) as the ground truth (t = stamp, person = id)");
+  app.add_option("--platform-poses", a.platform_poses,
+                 "platform poses CSV t,x,y,yaw_rad (laflector-tracker --platform-poses-csv): score the tracks in the "
+                 "platform frame (labels made in the frame of a sensor mounted at the platform origin)");
   app.add_option("--json", a.json, "write the JSON summary here");
   app.add_option("--png", a.png, "write a plot of the error over time per person here");
   app.add_option("--detections", a.detections, "detections CSV (t,sensor,x,y,score): detection mode");
@@ -81,8 +87,17 @@ void writeText(const std::string& path, const std::string& text) {
 }
 
 int runTracking(const EvalAppArgs& a, std::ostream& out) {
-  if (a.gt.empty() || a.tracks.empty()) throw ConfigError("laflector-eval needs --gt and --tracks (or --detections and --labels)");
-  auto gt = isLcmLog(a.gt) ? readGroundTruthLcmLog(a.gt, a.gt_channel) : readGroundTruthCsv(a.gt);
+  if ((a.gt.empty() && a.gt_labels.empty()) || a.tracks.empty())
+    throw ConfigError("laflector-eval needs --gt (or --gt-labels) and --tracks (or --detections and --labels)");
+  if (!a.gt.empty() && !a.gt_labels.empty()) throw ConfigError("give --gt or --gt-labels, not both");
+  ReadResult<GtSample> gt{{}, SkipCounter(a.gt_labels)};
+  if (!a.gt_labels.empty()) {
+    auto labels = readLabelsCsv(a.gt_labels);
+    gt.samples = labelsAsGroundTruth(labels.samples);
+    gt.skips = std::move(labels.skips);
+  } else {
+    gt = isLcmLog(a.gt) ? readGroundTruthLcmLog(a.gt, a.gt_channel) : readGroundTruthCsv(a.gt);
+  }
   ReadResult<TrackSample> tracks;
   if (isLcmLog(a.tracks)) {
     LcmTracksOptions lo;
@@ -92,9 +107,15 @@ int runTracking(const EvalAppArgs& a, std::ostream& out) {
   } else {
     tracks = readTracksCsv(a.tracks);
   }
-  if (gt.samples.empty()) throw InputError(a.gt + ": no ground-truth rows to score");
+  const std::string gt_source = a.gt.empty() ? a.gt_labels : a.gt;
+  if (gt.samples.empty()) throw InputError(gt_source + ": no ground-truth rows to score");
+  if (!a.platform_poses.empty()) {
+    const auto poses = readPlatformPosesCsv(a.platform_poses);
+    if (poses.samples.empty()) throw InputError(a.platform_poses + ": no platform poses");
+    tracks.samples = tracksInPlatformFrame(tracks.samples, poses.samples, tracks.skips);
+  }
   EvalReport report = evaluate(gt.samples, tracks.samples, a.options);
-  report.gt_source = a.gt;
+  report.gt_source = gt_source;
   report.tracks_source = a.tracks;
   report.skipped_gt_rows = gt.skips.total();
   report.skipped_track_rows = tracks.skips.total();

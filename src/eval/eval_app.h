@@ -20,6 +20,8 @@ struct EvalAppArgs {
   std::string png;           ///< error-over-time plot out (optional)
   std::string detections;    ///< detections CSV (detection mode)
   std::string labels;        ///< labels CSV (detection mode)
+  std::string gt_labels;     ///< a label CSV (scan_stamp_ns,id,x,y) as the ground truth
+  std::string platform_poses;  ///< t,x,y,yaw_rad: score tracks in the platform frame
   std::string track_channel = "TRACKS";
   std::string gt_channel = "GROUND_TRUTH";
   std::string track_states = "confirmed,occluded";  ///< the people laflector-tracker publishes

@@ -74,6 +74,8 @@ std::string reportJson(const EvalReport& r) {
   j["num_frames"] = r.seq.frames.size();
   j["num_gt_people"] = r.seq.person_ids.size();
   j["num_tracks"] = r.seq.track_ids.size();
+  j["unmatched_tracks"] = m.unmatched_tracks;
+  j["scored_span_s"] = r.seq.frames.empty() ? 0.0 : r.seq.frames.back().t_s - r.seq.frames.front().t_s;
   j["num_gt_samples"] = r.seq.num_gt_samples;
   j["num_track_samples"] = r.seq.num_track_samples;
   j["track_rows_outside_tolerance"] = r.seq.track_rows_outside_tolerance;

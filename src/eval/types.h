@@ -43,6 +43,13 @@ struct DetectionSample {
 
 /// One row of a label CSV without header: `scan_stamp_ns, tag, x, y[, ...]`
 /// where tag is a frame id (leg labels) or a person id.
+/// One platform pose (`t,x,y,yaw_rad`): T_site_platform at t.
+struct PoseSample {
+  double t_s = 0.0;
+  Point p;
+  double yaw_rad = 0.0;
+};
+
 struct LabelSample {
   int64_t stamp_ns = 0;
   std::string tag;

@@ -18,6 +18,17 @@ namespace {
 std::string fixture(const std::string& name) { return testing::sourceDir() + "/tests/data/eval/" + name; }
 std::string app() { return testing::binDir() + "/laflector-eval"; }
 
+TEST(EvalAppTest, ATrackNeverOnAPersonIsCountedUnmatchedOverTheScoredSpan) {
+  const std::string json = testing::makeTempDir("eval_app") + "/fp.json";
+  const auto r = testing::runCommand(app() + " --quiet --gt " + fixture("false_positive_gt.csv") + " --tracks " +
+                                     fixture("false_positive_tracks.csv") + " --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(json));
+  EXPECT_EQ(j.at("num_tracks").get<int>(), 2);
+  EXPECT_EQ(j.at("unmatched_tracks").get<int>(), 1);  // track 2 stands 14 m from the person
+  EXPECT_NEAR(j.at("scored_span_s").get<double>(), 0.4, 1e-9);
+}
+
 TEST(EvalAppTest, OutsideFormWritesTheRequiredJsonKeys) {
   const std::string json = testing::makeTempDir("eval_app") + "/out.json";
   const auto r = testing::runCommand(app() + " --gt " + fixture("crossing_switch_gt.csv") + " --tracks " +
@@ -40,6 +51,7 @@ TEST(EvalAppTest, OutsideFormWritesTheRequiredJsonKeys) {
   EXPECT_EQ(j.at("num_frames").get<int>(), 6);
   EXPECT_EQ(j.at("num_gt_people").get<int>(), 2);
   EXPECT_EQ(j.at("num_tracks").get<int>(), 3);
+  EXPECT_EQ(j.at("unmatched_tracks").get<int>(), 0);  // the switch's new track is matched
   EXPECT_NEAR(j.at("petra_mean_m").get<double>(), 0.0, 1e-12);
   EXPECT_FALSE(j.at("paper").at("pass").get<bool>());
   ASSERT_EQ(j.at("persons").size(), 2u);
