@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 0;
   double duration = 0.0, lead_in = 0.0;
   std::vector<std::string> bumps;
-  bool no_odometry = false;
+  bool no_odometry = false, exact_odometry = false;
   auto* sc = app.add_option("--scenario", scenario, laflector::sim::scenarioHelp());
   auto* tr = app.add_option("--trajectories", trajectories,
                             "replay real pedestrian trajectories: ETH/UCY obsmat (frame id x z y vx vz vy) or CSV t,person_id,x,y");
@@ -28,13 +28,14 @@ int main(int argc, char** argv) {
   app.add_option("--lead-in", lead_in, "seconds of empty scene before the scenario starts (default 0)");
   app.add_option("--bump", bumps, "SENSOR,T_S,DX_M,DY_M,DYAW_DEG: knock a sensor at scenario time T (repeatable)");
   app.add_flag("--no-odometry", no_odometry, "robot scenarios: the platform reports no odometry (no /odom, /tf, ODOMETRY)")->needs(sc);
+  app.add_flag("--exact-odometry", exact_odometry, "robot scenarios: the odometry reports the true motion")->needs(sc);
   CLI11_PARSE(app, argc, argv);
   try {
     std::vector<laflector::sim::SensorBump> b;
     for (const auto& s : bumps) b.push_back(laflector::sim::parseSensorBump(s));
     if (scenario.empty() && trajectories.empty()) throw laflector::ConfigError("give --scenario NAME or --trajectories FILE");
     std::cout << (trajectories.empty()
-                      ? laflector::sim::runSimulator(scenario, run, seed, out, duration, lead_in, b, !no_odometry)
+                      ? laflector::sim::runSimulator(scenario, run, seed, out, duration, lead_in, b, !no_odometry, exact_odometry)
                       : laflector::sim::runTrajectories(trajectories, window, sensors, seed, out, lead_in, b))
               << "\n";
   } catch (const std::exception& e) {

@@ -102,9 +102,9 @@ int main(int argc, char** argv) {
       for (const auto& o : out.odometry) {
         sensors::OdometrySample s;
         s.stamp_ns = s.header_stamp_ns = o.stamp_ns;
-        s.T_odom_base = o.pose;
-        s.vx_mps = o.v_mps;
-        s.wz_radps = o.w_radps;
+        s.T_odom_base = o.T_odom_base;
+        s.vx_mps = o.vx_mps;
+        s.wz_radps = o.wz_radps;
         odo->addOdometry(s);
       }
       platform::PlatformPoser poser(mounts, v.make(out, map, std::move(odo)));

@@ -35,6 +35,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
   if (auto b = m.map("background")) o.background = mapping::BackgroundOptions::fromMap(*b);
   if (auto e = m.map("evidence")) o.evidence = mapping::EvidenceGridOptions::fromMap(*e);
+  if (auto mv = m.map("moving")) o.moving = MovingSensorOptions::fromMap(*mv);
   if (auto c = m.map("cluster")) {
     ClusterOptions& x = o.cluster;
     x.split_base_m = c->get<double>("split_base_m", x.split_base_m);

@@ -14,6 +14,7 @@
 #include "detection/clustering.h"
 #include "detection/cnn_options.h"
 #include "detection/detection.h"
+#include "detection/moving_sensor.h"
 #include "detection/person_detector.h"
 #include "geometry/pose2.h"
 #include "mapping/background_model.h"
@@ -73,11 +74,14 @@ struct DetectorOptions {
   LearnedDetectorOptions learned;
   /// The "cnn" detector: threshold, leg pairing, image window.
   CnnOptions cnn;
+  /// A sensor on a moving platform (detection/moving_sensor.h): how its
+  /// returns are told static (the site's map, the evidence grid).
+  MovingSensorOptions moving;
 
   /// Keys: detector, use_background, learn_online, map_require_free,
   /// range_limit_margin_m, range_limit_margin_rel, model,
   /// min_score, leg_centre_offset_m, background: {...}, evidence: {...}, cluster: {...}, heuristic: {...},
-  /// cnn: {..., image: {...}}; every key optional, unknown keys are a
+  /// cnn: {..., image: {...}}, moving: {...}; every key optional, unknown keys are a
   /// ConfigError naming the key and file. A relative `model` path is taken
   /// relative to the YAML file's folder.
   static DetectorOptions fromYaml(const std::string& path);

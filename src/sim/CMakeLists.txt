@@ -1,5 +1,5 @@
 laflector_add_library(sim
-  SOURCES world.cpp raycast.cpp person.cpp platform.cpp scenario.cpp trajectories.cpp simulate.cpp ros_platform_messages.cpp
+  SOURCES world.cpp raycast.cpp person.cpp platform.cpp scenario.cpp trajectories.cpp simulate.cpp
   DEPS laflector::mapping laflector::sensors laflector::site laflector::common laflector::geometry laflector::lcm_types Eigen3::Eigen)
 # scans.bag is written once sensors::Ros1BagWriter is implemented.
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/sensors/ros1_bag_writer.cpp)

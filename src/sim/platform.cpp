@@ -181,9 +181,9 @@ std::vector<PlatformState> drive(const Route& route, const DriveProfile& pr, dou
   return out;
 }
 
-std::vector<OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0, double t1, int64_t epoch_ns,
+std::vector<sensors::OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0, double t1, int64_t epoch_ns,
                                              uint64_t seed) {
-  std::vector<OdometrySample> out;
+  std::vector<sensors::OdometrySample> out;
   if (!spec.odometry || spec.states.empty() || !(spec.odometry_rate_hz > 0)) return out;
   Rng rng(seed);
   const OdometryNoise& nz = spec.noise;
@@ -192,7 +192,7 @@ std::vector<OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0
   const int64_t t1_ns = secondsToNs(t1);
   geometry::Pose2 odom;  // T_odom_base as reported
   std::size_t i = 0;     // next truth step to integrate
-  double last_v = 0.0, last_w = 0.0;
+  double last_v = 0.0, last_w = 0.0, driven = 0.0;
   for (int64_t t_ns = t0_ns; t_ns < t1_ns; t_ns += period) {
     const double t = nsToSeconds(t_ns);
     // Integrate every truth step that ends at or before t.
@@ -211,6 +211,7 @@ std::vector<OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0
         }
       }
       odom = odom * geometry::Pose2(d_rep, rel.y, th_rep);
+      driven += std::abs(d_rep);
       d_sum += d_rep;
       th_sum += th_rep;
       dt_sum += b.t_s - a.t_s;
@@ -222,11 +223,16 @@ std::vector<OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0
     } else if (t < 0) {
       last_v = last_w = 0.0;
     }
-    OdometrySample o;
-    o.stamp_ns = epoch_ns + t_ns;
-    o.pose = odom;
-    o.v_mps = last_v;
-    o.w_radps = last_w;
+    sensors::OdometrySample o;
+    o.stamp_ns = o.header_stamp_ns = o.record_stamp_ns = epoch_ns + t_ns;
+    o.frame_id = spec.odom_frame;
+    o.child_frame_id = spec.base_frame;
+    o.T_odom_base = odom;
+    o.vx_mps = last_v;
+    o.wz_radps = last_w;
+    // What a wheel odometry driver claims: variance growing with the distance driven.
+    const double var_xy = 1e-4 + 2.5e-4 * driven, var_yaw = 1e-5 + 3e-5 * driven;
+    o.covariance = Eigen::Vector3d(var_xy, var_xy, var_yaw).asDiagonal();
     out.push_back(o);
   }
   return out;

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "geometry/pose2.h"
+#include "sensors/odometry.h"
 
 namespace laflector::sim {
 
@@ -107,18 +108,13 @@ struct DriveProfile {
 /// Integrates `profile` along `route` from t = 0 to t_end_s at `rate_hz`.
 std::vector<PlatformState> drive(const Route& route, const DriveProfile& profile, double t_end_s, double rate_hz);
 
-/// One odometry report.
-struct OdometrySample {
-  int64_t stamp_ns = 0;        ///< on the scan clock
-  geometry::Pose2 pose;        ///< T_odom_base as reported
-  double v_mps = 0.0;          ///< reported forward speed
-  double w_radps = 0.0;        ///< reported yaw rate
-};
-
 /// The wheel odometry over scenario time [t0_s, t1_s) at spec.odometry_rate_hz
 /// (t = 0 is epoch_ns; samples before 0 report the identity, the platform is
 /// parked), deterministic given `seed`. Empty when spec.odometry is false.
-std::vector<OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0_s, double t1_s, int64_t epoch_ns,
+/// Each sample: T_odom_base as reported, forward speed and yaw rate, frames
+/// spec.odom_frame -> spec.base_frame, stamps = header = record time, and a
+/// diagonal covariance growing with the distance driven.
+std::vector<sensors::OdometrySample> simulateOdometry(const PlatformSpec& spec, double t0_s, double t1_s, int64_t epoch_ns,
                                              uint64_t seed);
 
 }  // namespace laflector::sim

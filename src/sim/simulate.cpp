@@ -15,10 +15,10 @@
 #include "common/error.h"
 #include "common/time.h"
 #include "mapping/static_map.h"
+#include "sensors/lcm_odometry_codec.h"
 #include "sensors/lcm_scan_codec.h"
 #include "sim/raycast.h"
 #include "sim/rng.h"
-#include "sim/ros_platform_messages.h"
 #include "sim/trajectories.h"
 #ifdef LAFLECTOR_SIM_HAVE_BAG
 #include "sensors/ros1_bag_writer.h"
@@ -196,7 +196,12 @@ sensors::Scan simulateScan(const Scenario& sc, std::size_t si, double t_s, uint6
 SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
   SimOutput out;
   out.scenario = sc;
-  out.site = makeSite(sc);
+  if (!opt.odometry) out.scenario.platform.odometry = false;
+  if (opt.exact_odometry) {
+    out.scenario.platform.noise = OdometryNoise{};
+    out.scenario.platform.noise.d_sigma_m_per_sqrt_m = out.scenario.platform.noise.yaw_sigma_rad_per_sqrt_m = 0.0;
+  }
+  out.site = makeSite(out.scenario);
   const double duration = opt.duration_s > 0 ? opt.duration_s : sc.duration_s;
   const double lead = std::max(0.0, opt.lead_in_s);
   const int64_t duration_ns = secondsToNs(lead + duration);
@@ -329,8 +334,8 @@ SimOutput simulate(const Scenario& sc, const SimOptions& opt) {
       const double t = nsToSeconds(f * gt_period) - lead;
       out.platform_truth.push_back({sc.epoch_ns + f * gt_period, sc.platform.poseAt(t)});
     }
-    if (opt.odometry) {
-      out.odometry = simulateOdometry(sc.platform, -lead, nsToSeconds(duration_ns) - lead,
+    if (out.scenario.platform.odometry) {
+      out.odometry = simulateOdometry(out.scenario.platform, -lead, nsToSeconds(duration_ns) - lead,
                                       sc.epoch_ns + secondsToNs(lead), mixSeed(sc.rng_seed, 0x0D0));
     }
   }
@@ -360,7 +365,20 @@ SensorBump parseSensorBump(const std::string& text) {
 site::Site makeSite(const Scenario& sc) {
   site::Site site;
   site.name = sc.world.name;
-  if (sc.platform.enabled) site.map = "map.yaml";  // writeOutputs() writes the world's map there
+  if (sc.platform.enabled) {
+    site.map = "map.yaml";  // writeOutputs() writes the world's map there
+    // The sensors' poses are their mounts; the odometry frame starts where
+    // the platform stands before it drives.
+    site::PlatformConfig pc;
+    pc.odometry = sc.platform.odometry ? sensors::kOdometryChannel : "";
+    pc.odom_frame = sc.platform.odom_frame;
+    pc.base_frame = sc.platform.base_frame;
+    pc.initial_pose = sc.platform.poseAt(0.0);
+    // The site's map is the world's: the platform localizes in it, on its
+    // odometry (or on scan matching without).
+    pc.ego_motion = site::EgoMotion::kMap;
+    site.platform = pc;
+  }
   for (const auto& s : sc.sensors) {
     site::SensorConfig c;
     c.name = s.name;
@@ -461,11 +479,12 @@ std::string platformTruthCsv(const std::vector<PlatformTruthRow>& rows) {
   return s;
 }
 
-std::string odometryCsv(const std::vector<OdometrySample>& rows) {
+std::string odometryCsv(const std::vector<sensors::OdometrySample>& rows) {
   std::string s = "t,x,y,yaw_rad,v_mps,w_radps\n";
   char buf[160];
   for (const auto& r : rows) {
-    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.5f,%.5f\n", r.pose.x, r.pose.y, r.pose.yaw, r.v_mps, r.w_radps);
+    std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.5f,%.5f\n", r.T_odom_base.x, r.T_odom_base.y, r.T_odom_base.yaw,
+                  r.vx_mps, r.wz_radps);
     s += stampText(r.stamp_ns) + buf;
   }
   return s;
@@ -543,12 +562,21 @@ void writeScanLog(const SimOutput& out, const std::string& path) {
       write(m.utime, "GROUND_TRUTH", m);
     }
   };
+  // Odometry on ODOMETRY, before the scans of its stamp (an odometry
+  // driver publishes as it measures).
+  std::size_t oi = 0;
+  auto flushOdometry = [&](int64_t until_ns) {
+    for (; oi < out.odometry.size() && out.odometry[oi].stamp_ns <= until_ns; ++oi)
+      write(nsToUtime(out.odometry[oi].stamp_ns), sensors::kOdometryChannel, sensors::toLcm(out.odometry[oi]));
+  };
   for (const auto& scan : out.scans) {
     flushGt(scan.stamp_ns - 1, false);
+    flushOdometry(scan.stamp_ns);
     const auto* cfg = out.site.findByName(scan.sensor);
     write(nsToUtime(scan.stamp_ns), cfg ? cfg->channel : "SCAN_" + scan.sensor, sensors::toLcm(scan));
   }
   flushGt(0, true);
+  flushOdometry(std::numeric_limits<int64_t>::max());
 }
 
 void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions& opt) {
@@ -564,22 +592,17 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
     sensors::Ros1BagWriter bag(dir + "/scans.bag");
     const PlatformSpec& pf = sc.platform;
     if (pf.enabled && !out.scans.empty()) {
-      // The mounts, latched once before the first scan.
-      std::vector<StampedTransform> mounts;
+      // The mounts, once before the first scan.
+      std::vector<sensors::FrameTransform> mounts;
       for (const auto& s : sc.sensors) mounts.push_back({out.scans.front().stamp_ns, pf.base_frame, s.name, s.pose});
-      bag.writeMessage("/tf_static", kRos1TfMessageType, kRos1TfMessageMd5, kRos1TfMessageDefinition,
-                       out.scans.front().stamp_ns, encodeRos1TfMessage(mounts), true);
+      bag.writeTf("/tf_static", mounts, out.scans.front().stamp_ns);
     }
     std::size_t oi = 0;
-    uint32_t odom_seq = 0;
     auto flushOdometry = [&](int64_t until_ns) {
       for (; oi < out.odometry.size() && out.odometry[oi].stamp_ns <= until_ns; ++oi) {
-        const OdometrySample& o = out.odometry[oi];
-        const StampedTransform t{o.stamp_ns, pf.odom_frame, pf.base_frame, o.pose};
-        bag.writeMessage(pf.odometry_topic, kRos1OdometryType, kRos1OdometryMd5, kRos1OdometryDefinition, o.stamp_ns,
-                         encodeRos1Odometry(t, odom_seq++, o.v_mps, o.w_radps, 1e-3, 1e-3, 1e-4, 1e-4));
-        bag.writeMessage("/tf", kRos1TfMessageType, kRos1TfMessageMd5, kRos1TfMessageDefinition, o.stamp_ns,
-                         encodeRos1TfMessage({t}));
+        const sensors::OdometrySample& o = out.odometry[oi];
+        bag.writeOdometry(pf.odometry_topic, o);
+        bag.writeTf("/tf", {{o.stamp_ns, pf.odom_frame, pf.base_frame, o.T_odom_base}}, o.stamp_ns);
       }
     };
     for (const auto& scan : out.scans) {
@@ -599,6 +622,12 @@ void writeOutputs(const SimOutput& out, const std::string& dir, const SimOptions
 
   writeText(dir + "/gt_tracks.csv", groundTruthCsv(out.ground_truth));
   site::saveSite(out.site, dir + "/site.yaml");
+  if (out.site.platform && !out.site.platform->odometry.empty()) {
+    // scans.bag carries the odometry on /odom, scans.lcmlog on ODOMETRY.
+    site::Site bag_site = out.site;
+    bag_site.platform->odometry = sc.platform.odometry_topic;
+    site::saveSite(bag_site, dir + "/site_bag.yaml");
+  }
   if (!opt.bumps.empty()) site::saveSite(out.site_bumped, dir + "/site_bumped.yaml");
   saveWorld(sc.world, dir + "/world.yaml");
 }
@@ -624,14 +653,18 @@ void writeEmpty(const Scenario& sc, const SimOptions& opt, const std::string& ou
 }  // namespace
 
 std::string runSimulator(const std::string& name, int run, uint64_t seed, const std::string& out_dir,
-                         double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps, bool odometry) {
+                         double duration_s, double lead_in_s, const std::vector<SensorBump>& bumps, bool odometry,
+                         bool exact_odometry) {
   if (duration_s < 0 || lead_in_s < 0) throw ConfigError("--duration and --lead-in must be >= 0");
   const Scenario sc = makeScenario(name, run, seed);
-  if (!odometry && !sc.platform.enabled) {
-    throw ConfigError("--no-odometry: scenario '" + name + "' has no platform (robot, robot_empty have one)");
+  if ((!odometry || exact_odometry) && !sc.platform.enabled) {
+    throw ConfigError(std::string(odometry ? "--exact-odometry" : "--no-odometry") + ": scenario '" + name +
+                      "' has no platform (robot, robot_empty have one)");
   }
+  if (!odometry && exact_odometry) throw ConfigError("--no-odometry and --exact-odometry exclude each other");
   SimOptions opt;
   opt.odometry = odometry;
+  opt.exact_odometry = exact_odometry;
   opt.duration_s = duration_s;
   opt.lead_in_s = lead_in_s;
   opt.bumps = bumps;

@@ -51,6 +51,10 @@ struct SimOptions {
   /// A scenario with a platform: simulate its wheel odometry (false:
   /// laflector-sim --no-odometry, a robot that reports none).
   bool odometry = true;
+  /// The odometry reports the true motion (no bias, noise or slips:
+  /// laflector-sim --exact-odometry), to tell detection and tracking errors
+  /// from the platform pose's.
+  bool exact_odometry = false;
 };
 
 /// The platform's true pose at one ground-truth frame.
@@ -85,7 +89,7 @@ struct SimOutput {
   /// odometry (T_odom_base, odom = the pose at scenario time 0; empty
   /// without odometry).
   std::vector<PlatformTruthRow> platform_truth;
-  std::vector<OdometrySample> odometry;
+  std::vector<sensors::OdometrySample> odometry;
 };
 
 /// Simulates the whole scenario (deterministic; no I/O).
@@ -115,7 +119,7 @@ SimOutput simulateEmpty(const Scenario& scenario, double seconds);
 /// gt_platform.csv: header `t,x,y,yaw_rad`, the platform's true pose (site frame) per ground-truth frame.
 std::string platformTruthCsv(const std::vector<PlatformTruthRow>& rows);
 /// odometry.csv: header `t,x,y,yaw_rad,v_mps,w_radps`, the wheel odometry as reported (odom frame).
-std::string odometryCsv(const std::vector<OdometrySample>& rows);
+std::string odometryCsv(const std::vector<sensors::OdometrySample>& rows);
 /// The world's occupancy map in the lowest sensor's scan plane (occupied:
 /// walls and what stands in the plane; free: inside the walls' bounds;
 /// unknown around them), as written to DIR/map.yaml for a platform scenario.
@@ -130,7 +134,8 @@ std::string groundTruthCsv(const std::vector<GroundTruthRow>& rows);
 /// recording). Returns a one-line summary.
 std::string runSimulator(const std::string& scenario, int run, uint64_t seed, const std::string& out_dir,
                          double duration_s = 0.0, double lead_in_s = 0.0,
-                         const std::vector<SensorBump>& bumps = {}, bool odometry = true);
+                         const std::vector<SensorBump>& bumps = {}, bool odometry = true,
+                         bool exact_odometry = false);
 
 /// laflector-sim --trajectories FILE [--window START,DUR] [--sensors N]
 /// [--seed S]: reads FILE (sim/trajectories.h), simulates the window (the

@@ -120,6 +120,21 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
            cv::pointPolygonTest(impl->hull, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), false) >= 0;
   });
   options_.detector.validate("detector options");
+  if (options_.moving_platform) {
+    // What is a person when the sensor moves (detection/moving_sensor.h):
+    // no per-beam background; the site's map and a local evidence grid in
+    // the platform's frame say what stays put.
+    const bool use_map = !site_.map.empty() && options_.detector.moving.use_map;
+    options_.detector = detection::forMovingSensor(options_.detector, use_map);
+    if (use_map) {
+      mapping::StaticMapOptions mo;
+      mo.static_radius_m = options_.detector.moving.map_static_radius_m;
+      std::filesystem::path path(site_.map);
+      if (path.is_relative() && !site_.source_path.empty())
+        path = std::filesystem::path(site_.source_path).parent_path() / path;
+      map_ = std::make_shared<const mapping::StaticMap>(mapping::StaticMap::load(path.string(), mo));
+    }
+  }
   references_.resize(site_.sensors.size());
   reference_paths_.resize(site_.sensors.size());
   if (options_.use_reference && options_.detector.use_background) {
@@ -175,6 +190,7 @@ std::unique_ptr<detection::DetectionPipeline> TrackerPipeline::newDetector(int s
   auto det = std::make_unique<detection::DetectionPipeline>(cfg.name, cfg.mount, options_.detector);
   if (references_[static_cast<std::size_t>(sensor)]) det->setReference(references_[static_cast<std::size_t>(sensor)]);
   if (evidence_) det->setEvidence(evidence_.get(), cfg.poseOrIdentity());
+  if (map_) det->setStaticMap(map_, cfg.poseOrIdentity());
   return det;
 }
 
@@ -220,6 +236,7 @@ void TrackerPipeline::setSensorPose(int sensor, const geometry::Pose2& T_site_se
   site_.sensors[sensor].pose = T_site_sensor;
   posed_[sensor] = 1;
   if (evidence_ && detectors_[sensor]) detectors_[sensor]->setEvidence(evidence_.get(), T_site_sensor);
+  if (map_ && detectors_[sensor]) detectors_[sensor]->setStaticMap(map_, T_site_sensor);
 }
 
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
@@ -228,7 +245,12 @@ void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
   checkReference(sensor, scan);
   if (bump_ && !bump_->matchesReference(sensor, scan)) return;  // moved since calibration: not this background
   auto& det = detectorFor(sensor);
-  if (!det.background()) return;
+  if (!det.background()) {
+    // A sensor on a moving platform learns no background: the warm-up pass
+    // builds what stays put in the evidence grid.
+    if (options_.moving_platform) addEvidence(sensor, scan);
+    return;
+  }
   try {
     const auto dets = det.process(scan);
     addEvidence(sensor, scan);

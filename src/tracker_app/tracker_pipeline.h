@@ -15,6 +15,7 @@
 #include "detection/detection_pipeline.h"
 #include "fusion/visibility_oracles.h"
 #include "mapping/evidence_grid.h"
+#include "mapping/static_map.h"
 #include "sensors/scan.h"
 #include "site/site.h"
 #include "tracking/tracker.h"
@@ -159,6 +160,8 @@ class TrackerPipeline {
   std::unique_ptr<fusion::ScanVisibility> visibility_;
   tracking::ClutterMap clutter_;
   std::unique_ptr<mapping::EvidenceGrid> evidence_;
+  /// The site's map, for a sensor on a moving platform (returns it explains are static).
+  std::shared_ptr<const mapping::StaticMap> map_;
   std::unique_ptr<tracking::StaticEvidence> evidence_view_;  ///< the tracker's view of evidence_
   std::vector<int64_t> warmup_first_ns_;
   tracking::Tracker tracker_;

@@ -210,5 +210,33 @@ TEST(DetectorOptions, StrictYaml) {
   EXPECT_THROW(DetectorOptions::fromYaml(dir + "/name.yaml"), ConfigError);
 }
 
+TEST(DetectorOptions, MovingSensorOptionsAreStrictAndTurnTheBackgroundOff) {
+  const std::string dir = testing::makeTempDir();
+  std::ofstream(dir + "/moving.yaml") << "detector: trees\nmoving: {map_static_radius_m: 0.2, evidence_beam_step: 1}\n";
+  std::ofstream(dir + "/typo.yaml") << "moving: {map_radius: 0.2}\n";
+  std::ofstream(dir + "/bad.yaml") << "moving: {evidence_beam_step: 0}\n";
+  const auto o = DetectorOptions::fromYaml(dir + "/moving.yaml");
+  EXPECT_DOUBLE_EQ(o.moving.map_static_radius_m, 0.2);
+  try {
+    DetectorOptions::fromYaml(dir + "/typo.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("map_radius"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DetectorOptions::fromYaml(dir + "/bad.yaml"), ConfigError);
+  // On a platform: no per-beam background; the evidence grid fed every 0.1 s
+  // and every beam, unless the site's map says what stays put.
+  const DetectorOptions no_map = forMovingSensor(o, false);
+  EXPECT_FALSE(no_map.use_background);
+  EXPECT_TRUE(no_map.evidence.enabled);
+  EXPECT_DOUBLE_EQ(no_map.evidence.update_period_s, 0.1);
+  EXPECT_EQ(no_map.evidence.beam_step, 1);
+  EXPECT_EQ(no_map.detector, "trees");
+  EXPECT_FALSE(forMovingSensor(o, true).evidence.enabled);
+  DetectorOptions with = o;
+  with.moving.evidence_with_map = true;
+  EXPECT_TRUE(forMovingSensor(with, true).evidence.enabled);
+}
+
 }  // namespace
 }  // namespace laflector::detection

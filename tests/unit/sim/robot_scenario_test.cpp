@@ -14,8 +14,8 @@
 #include "common/time.h"
 #include "mapping/static_map.h"
 #include "sensors/byte_io.h"
+#include "sensors/odometry.h"
 #include "sensors/ros1_bag.h"
-#include "sim/ros_platform_messages.h"
 #include "sim/simulate.h"
 #include "site/site.h"
 #include "testing/test_util.h"
@@ -126,7 +126,7 @@ TEST(RobotScenario, OdometryDriftsLikeWheelsAndIsExactWithoutNoise) {
   auto finalError = [&](const PlatformSpec& spec, double& yaw_err_deg) {
     const auto odo = simulateOdometry(spec, 0.0, sc.duration_s, sc.epoch_ns, 7);
     const double t = nsToSeconds(odo.back().stamp_ns - sc.epoch_ns);
-    const geometry::Pose2 est = T_site_odom * odo.back().pose, truth = spec.poseAt(t);
+    const geometry::Pose2 est = T_site_odom * odo.back().T_odom_base, truth = spec.poseAt(t);
     yaw_err_deg = geometry::radToDeg(std::abs(geometry::wrapAngle(est.yaw - truth.yaw)));
     EXPECT_EQ(odo.size(), static_cast<std::size_t>(sc.duration_s * spec.odometry_rate_hz));
     return std::hypot(est.x - truth.x, est.y - truth.y);
@@ -171,9 +171,17 @@ TEST(RobotScenario, OutputsNameThePlatformAndItsOdometry) {
   const std::string odo = slurp(d + "/odometry.csv");
   ASSERT_EQ(odo.rfind("t,x,y,yaw_rad,v_mps,w_radps\n", 0), 0u);
   EXPECT_EQ(std::count(odo.begin(), odo.end(), '\n'), 1 + 6 * 50);
-  // The site names the world's map, which loads with walls in it.
+  // The site names the platform (its odometry on ODOMETRY, its start pose)
+  // and the world's map, which loads with walls in it.
   const site::Site site = site::loadSite(d + "/site.yaml");
   EXPECT_EQ(site.map, "map.yaml");
+  ASSERT_TRUE(site.platform);
+  EXPECT_EQ(site.platform->odometry, "ODOMETRY");
+  ASSERT_TRUE(site.platform->initial_pose);
+  const Scenario sc5 = makeScenario("robot", 5);
+  EXPECT_NEAR(site.platform->initial_pose->x, sc5.platform.poseAt(0.0).x, 1e-6);
+  EXPECT_NEAR(site.sensors.at(1).pose->yaw, geometry::kPi, 1e-9);  // rear: its mount
+  EXPECT_EQ(site::loadSite(d + "/site_bag.yaml").platform->odometry, "/odom");
   const mapping::StaticMap map = mapping::StaticMap::load(d + "/map.yaml");
   EXPECT_EQ(map.stateAt({8.0, 0.0}), mapping::CellState::kOccupied);  // south wall
   EXPECT_EQ(map.stateAt({8.0, 2.0}), mapping::CellState::kFree);      // the south corridor
@@ -197,33 +205,30 @@ TEST(RobotScenario, OutputsNameThePlatformAndItsOdometry) {
   EXPECT_EQ(count["/rear/scan"], 60);
   EXPECT_EQ(type["/odom"], "nav_msgs/Odometry");
   EXPECT_EQ(type["/tf_static"], "tf2_msgs/TFMessage");
-  // The last /odom message decodes to the last odometry.csv row.
-  for (auto it = bag.messages().rbegin(); it != bag.messages().rend(); ++it) {
-    if (bag.connections().at(it->conn).topic != "/odom") continue;
-    const uint8_t* data = nullptr;
-    std::size_t size = 0;
-    std::string error;
-    ASSERT_TRUE(bag.messageData(*it, data, size, error)) << error;
-    sensors::detail::ByteReader rd(data, size);
-    uint32_t seq = 0, sec = 0, nsec = 0, n = 0;
-    ASSERT_TRUE(rd.read(seq) && rd.read(sec) && rd.read(nsec) && rd.read(n));
-    EXPECT_EQ(seq, 299u);
-    std::string frame(reinterpret_cast<const char*>(data) + rd.pos(), n);
-    EXPECT_EQ(frame, "odom");
-    rd.seek(rd.pos() + n);
-    ASSERT_TRUE(rd.read(n));
-    EXPECT_EQ(std::string(reinterpret_cast<const char*>(data) + rd.pos(), n), "base_link");
-    rd.seek(rd.pos() + n);
-    double x = 0, y = 0, z = 0, qx = 0, qy = 0, qz = 0, qw = 0;
-    ASSERT_TRUE(rd.read(x) && rd.read(y) && rd.read(z) && rd.read(qx) && rd.read(qy) && rd.read(qz) && rd.read(qw));
-    const std::string last = odo.substr(odo.rfind('\n', odo.size() - 2) + 1);
-    double t = 0, cx = 0, cy = 0, cyaw = 0;
-    ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf", &t, &cx, &cy, &cyaw), 4);
-    EXPECT_NEAR(x, cx, 1e-6);
-    EXPECT_NEAR(y, cy, 1e-6);
-    EXPECT_NEAR(2.0 * std::atan2(qz, qw), cyaw, 1e-6);
-    EXPECT_NEAR(static_cast<double>(sec) + nsec * 1e-9, t, 1e-5);
-    break;
+  // The odometry reads back (the tracker's reader) from both recordings as
+  // odometry.csv has it, and /tf_static gives both mounts.
+  const std::string last = odo.substr(odo.rfind('\n', odo.size() - 2) + 1);
+  double t = 0, cx = 0, cy = 0, cyaw = 0;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf", &t, &cx, &cy, &cyaw), 4);
+  for (const auto& [file, topic] : {std::pair<std::string, std::string>{"scans.bag", "/odom"},
+                                    {"scans.bag", "/tf"}, {"scans.lcmlog", "ODOMETRY"}}) {
+    SCOPED_TRACE(file + " " + topic);
+    sensors::OdometryReadOptions ro;
+    ro.topic = topic;
+    ro.quiet = true;
+    const sensors::OdometryLog log = sensors::readOdometry(d + "/" + file, ro);
+    ASSERT_EQ(log.samples.size(), 300u);
+    const auto& o = log.samples.back();
+    EXPECT_NEAR(o.T_odom_base.x, cx, 1e-6);
+    EXPECT_NEAR(o.T_odom_base.y, cy, 1e-6);
+    EXPECT_NEAR(o.T_odom_base.yaw, cyaw, 1e-6);
+    EXPECT_NEAR(static_cast<double>(o.stamp_ns) * 1e-9, t, 1e-5);
+    if (file == "scans.bag") {
+      const auto rear = sensors::lookupStatic(log.static_transforms, "base_link", "rear");
+      ASSERT_TRUE(rear);
+      EXPECT_NEAR(rear->x, -0.30, 1e-9);
+      EXPECT_NEAR(std::abs(rear->yaw), geometry::kPi, 1e-9);
+    }
   }
   // Without odometry: no /odom, no /tf, and no odometry rows.
   const std::string d2 = tmp + "/none";
@@ -235,6 +240,8 @@ TEST(RobotScenario, OutputsNameThePlatformAndItsOdometry) {
     EXPECT_NE(c.topic, "/tf");
   }
   EXPECT_EQ(slurp(d2 + "/odometry.csv"), "t,x,y,yaw_rad,v_mps,w_radps\n");
+  EXPECT_EQ(site::loadSite(d2 + "/site.yaml").platform->odometry, "");
+  EXPECT_FALSE(std::filesystem::exists(d2 + "/site_bag.yaml"));
 #endif
   std::filesystem::remove_all(tmp);
   // --no-odometry on a static scenario is an error naming the scenario.
