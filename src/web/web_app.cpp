@@ -64,6 +64,11 @@ int runWebApp(const WebAppOptions& o) {
   lcm.subscribe(o.tracks_channel, &Handlers::onTracks, &h);
   lcm.subscribe("STATUS_.*", &Handlers::onStatus, &h);
 
+  // Handlers first: whoever reads the "serving" line below may stop us at once.
+  g_stop = 0;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  std::signal(SIGPIPE, SIG_IGN);  // a browser gone mid-write is an error code, not the end
   const ListenAddress a = parseListen(o.listen);
   const std::string host = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
   std::fprintf(stderr, "laflector-web: serving http://%s:%u/%s for site %s, TRACKS from %s\n", host.c_str(),
@@ -71,10 +76,6 @@ int runWebApp(const WebAppOptions& o) {
                o.lcm_url.empty() ? "LCM's default URL" : o.lcm_url.c_str());
   std::fflush(stderr);
 
-  g_stop = 0;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  std::signal(SIGPIPE, SIG_IGN);  // a browser gone mid-write is an error code, not the end
   const int64_t start_us = wallUtime();
   while (!g_stop) {
     const int64_t now = wallUtime();
