@@ -48,7 +48,7 @@ void countOneWay(const StaticEnvironment& a, const LikelihoodField& field_a, con
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector2d q = T_a_b * pts[i];
     const double d = field_a.distance(q);
-    if (normals && d < o.free_space_margin_m) {
+    if (normals && d < 2.0 * o.match_sigma_m) {
       // Both sensors see this surface: from the same side of it?
       const Eigen::Vector2d n = T_a_b.rotation() * (*normals)[i];
       const double sa = n.dot(-q), sb = n.dot(b_origin - q);
