@@ -27,6 +27,18 @@ const char* kSite = "name: counting\nsensors:\n  - name: lidar\n    topic: /scan
 
 std::string buildDir() { return fs::path(testing::binDir()).parent_path().string(); }
 
+/// Writes the counting site and a trees detector file into `work`, then runs
+/// `bin`/laflector-tracker from `work` (neither the prefix nor the source
+/// tree) on `bag` into `work`/`csv`.
+testing::CommandResult trackFrom(const std::string& bin, const std::string& work, const std::string& bag,
+                                 const std::string& csv) {
+  std::ofstream(work + "/site.yaml") << kSite;
+  std::ofstream(work + "/trees.yaml") << "detector: trees\n";  // reads the shipped model
+  return testing::runCommand("cd " + work + " && " + bin + "/laflector-tracker --site site.yaml --input " + bag +
+                                 " --detector-options trees.yaml --tracks-csv " + csv + " --quiet 2>&1",
+                             300);
+}
+
 // One prefix per test process: installing takes a few seconds.
 const std::string& prefix() {
   static const std::string p = [] {
@@ -94,13 +106,7 @@ TEST(InstallTest, InstalledTrackerAndReportRunFromAnotherDirectoryOnARecording) 
   LAFLECTOR_REQUIRE_DATA(bag, "ros2/counting_example2");
   const std::string p = prefix();
   const std::string work = testing::makeTempDir("install_run");  // cwd: neither the prefix nor the source tree
-  std::ofstream(work + "/site.yaml") << kSite;
-  std::ofstream(work + "/trees.yaml") << "detector: trees\n";  // reads the shipped model
-  auto tracker = [&](const std::string& bin, const std::string& out) {
-    return testing::runCommand("cd " + work + " && " + bin + "/laflector-tracker --site site.yaml --input " + bag +
-                                   " --detector-options trees.yaml --tracks-csv " + out + " --quiet 2>&1",
-                               300);
-  };
+  auto tracker = [&](const std::string& bin, const std::string& out) { return trackFrom(bin, work, bag, out); };
   const auto built = tracker(testing::binDir(), "built.csv");
   ASSERT_EQ(built.exit_code, 0) << built.output;
   const auto installed = tracker(p + "/bin", "installed.csv");
@@ -213,16 +219,9 @@ TEST(InstallTest, DebianPackageDeclaresItsLibrariesAndItsUnpackedTrackerMatchesT
   LAFLECTOR_REQUIRE_DATA(bag, "ros2/counting_example2");
   const std::string root = out + "/root";
   ASSERT_EQ(testing::runCommand("dpkg-deb -x " + deb + " " + root).exit_code, 0);
-  std::ofstream(out + "/site.yaml") << kSite;
-  std::ofstream(out + "/trees.yaml") << "detector: trees\n";
-  auto track = [&](const std::string& bin, const std::string& csv) {
-    return testing::runCommand("cd " + out + " && " + bin + "/laflector-tracker --site site.yaml --input " + bag +
-                                   " --detector-options trees.yaml --tracks-csv " + csv + " --quiet 2>&1",
-                               300);
-  };
-  const auto built = track(testing::binDir(), "built.csv");
+  const auto built = trackFrom(testing::binDir(), out, bag, "built.csv");
   ASSERT_EQ(built.exit_code, 0) << built.output;
-  const auto unpacked = track(root + "/usr/bin", "unpacked.csv");
+  const auto unpacked = trackFrom(root + "/usr/bin", out, bag, "unpacked.csv");
   ASSERT_EQ(unpacked.exit_code, 0) << unpacked.output;
   const std::string csv = testing::readFile(out + "/unpacked.csv");
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 100);
