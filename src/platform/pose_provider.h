@@ -1,4 +1,8 @@
 #pragma once
+#include "common/time.h"
+#include <cstdlib>
+#include <algorithm>
+#include <utility>
 /// @file The platform's pose in the site frame at any scan stamp.
 ///
 /// Sensors on a moving platform (site key `platform:`) are placed per scan:
@@ -114,5 +118,31 @@ class OdometryPoseProvider : public PoseProvider {
 /// T_a(f) between a (f = 0) and b (f = 1): a * (f * log(a^-1 b)), with the
 /// relative motion taken as a constant twist.
 geometry::Pose2 interpolate(const geometry::Pose2& a, const geometry::Pose2& b, double f);
+
+/// Sets out.T_site_platform and out.status from an estimated trajectory
+/// (stamp-sorted vector or deque of (stamp_ns, pose)): the pose at t interpolated between its neighbours (kOk), or
+/// the nearest end within 0.25 s (kExtrapolated); false, `out` untouched, otherwise.
+template <class Trajectory>
+bool poseOnTrajectory(const Trajectory& trajectory, int64_t t, PlatformPose& out) {
+  if (trajectory.empty()) return false;
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                             [](const std::pair<int64_t, geometry::Pose2>& a, int64_t v) { return a.first < v; });
+  if (it != trajectory.end() && it->first == t) {
+    out.T_site_platform = it->second;
+    out.status = PoseStatus::kOk;
+  } else if (it != trajectory.end() && it != trajectory.begin()) {
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    out.T_site_platform =
+        interpolate(a.second, b.second, static_cast<double>(t - a.first) / static_cast<double>(b.first - a.first));
+    out.status = PoseStatus::kOk;
+  } else {
+    const auto& a = it == trajectory.end() ? trajectory.back() : trajectory.front();
+    if (std::abs(t - a.first) > secondsToNs(0.25)) return false;
+    out.T_site_platform = a.second;
+    out.status = PoseStatus::kExtrapolated;
+  }
+  return true;
+}
 
 }  // namespace laflector::platform

@@ -210,24 +210,7 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
 PlatformPose ScanMatchingPoseProvider::poseAt(int64_t t) {
   PlatformPose out;
   out.stamp_ns = t;
-  if (trajectory_.empty()) return out;
-  auto it = std::lower_bound(trajectory_.begin(), trajectory_.end(), t,
-                             [](const std::pair<int64_t, geometry::Pose2>& a, int64_t v) { return a.first < v; });
-  if (it != trajectory_.end() && it->first == t) {
-    out.T_site_platform = it->second;
-    out.status = PoseStatus::kOk;
-  } else if (it != trajectory_.end() && it != trajectory_.begin()) {
-    const auto& a = *(it - 1);
-    const auto& b = *it;
-    out.T_site_platform =
-        interpolate(a.second, b.second, static_cast<double>(t - a.first) / static_cast<double>(b.first - a.first));
-    out.status = PoseStatus::kOk;
-  } else {
-    const auto& a = it == trajectory_.end() ? trajectory_.back() : trajectory_.front();
-    if (std::abs(t - a.first) > secondsToNs(0.25)) return out;
-    out.T_site_platform = a.second;
-    out.status = PoseStatus::kExtrapolated;
-  }
+  if (!poseOnTrajectory(trajectory_, t, out)) return out;
   if (!records_.empty()) out.quality = records_.back().goodness;
   return out;
 }
