@@ -76,7 +76,7 @@ struct Scenario {
   double design_distance_m = 0.0;
 };
 
-/// Built-in scenario names in README order: single, two, crossing, behind,
+/// Built-in scenario names in docs/simulator.md order: single, two, crossing, behind,
 /// multi, crowd, standing, faults, then what breaks real flows: pairs (pairs
 /// walking side by side), queue (people in single file passing one sensor),
 /// groups (people standing in groups for minutes among walkers), closepass

@@ -4,7 +4,7 @@
 /// no-background front end (every valid return clustered, the mode that
 /// serves a moving platform and, with the same features, a static sensor).
 ///
-/// Labelling rules (documented in the README, "Learned detection"):
+/// Labelling rules (documented in docs/detection.md, "Learned detection"):
 /// - leg labels (two_lasers_walkers): a cluster whose centroid lies within
 ///   leg_positive_m of a labelled leg is positive. The labels cover only a
 ///   polygon region, so other clusters are not negatives by default; the

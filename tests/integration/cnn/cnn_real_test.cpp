@@ -34,7 +34,7 @@ TEST(CnnReal, PersonFollowingTestHalfPetraError) {
   const LabelledRecording rec = personFollowingOutdoor(testing::dataDir());
   const auto scans = readScans(rec.recording);
   // Every 8th of the 3090 labelled test scans keeps the test short; the
-  // README figures use every scan (0.086 +- 0.080 m, 99.9 %).
+  // docs/detection.md figures use every scan (0.086 +- 0.080 m, 99.9 %).
   const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false), 8);
   const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false), 8);
   report("person_following test half, cnn", cnn);
@@ -51,7 +51,7 @@ TEST(CnnReal, TwoLaserTestPartPrecisionRecall) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/two_lasers_walkers.bag");
   const LabelledRecording rec = twoLasersWalkers(testing::dataDir());
   const auto scans = readScans(rec.recording);
-  // Every 2nd of the 456 labelled test scans (README, every scan: P 0.323, R 0.808).
+  // Every 2nd of the 456 labelled test scans (docs/detection.md, every scan: P 0.323, R 0.808).
   const HeldOutFigures cnn = evaluateHeldOut(rec, scans, optionsFor("cnn", false), 2);
   const HeldOutFigures heur = evaluateHeldOut(rec, scans, optionsFor("heuristic", false), 2);
   report("two_lasers test part, cnn, no background", cnn);

@@ -67,7 +67,7 @@ TEST(DetectApp, CsvFormatAndExactRows) {
 }
 
 TEST(TrainApp, TrainsATreesModelThatDetectTakes) {
-  // Simulated data only (the real recordings are the README's command): the
+  // Simulated data only (the real recordings are docs/detection.md's command): the
   // listing counts what was used, and the model file works in laflector-detect.
   const std::string dir = testing::makeTempDir();
   const auto r = testing::runCommand(testing::binDir() + "/laflector-train --detector trees --no-real --sim crossing --out " +

@@ -1,5 +1,5 @@
 // The learned detectors on the held-apart real data, through the apps as the
-// README table is made: laflector-detect, then laflector-eval --held-apart test.
+// docs/detection.md "Learned detection" table is made: laflector-detect, then laflector-eval --held-apart test.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -46,7 +46,7 @@ TEST(LearnedReal, TreesOnTheHeldApartLegLabels) {
     std::string side, labels;
     double min_precision, min_recall;
   };
-  // Levels reached by the shipped model (README table), less a small margin.
+  // Levels reached by the shipped model (docs/detection.md table), less a small margin.
   const std::vector<Want> wants = {{true, "front", front, 0.96, 0.97},
                                    {true, "back", back, 0.96, 0.97},
                                    {false, "front", front, 0.93, 0.97},

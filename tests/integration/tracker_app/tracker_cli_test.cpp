@@ -70,7 +70,7 @@ TEST(TrackerCliTest, CountingExamplesUniqueTracksMatchLabels) {
     EXPECT_LT(jsonNumber(r.summary, "max_on_static_s"), 1.0) << bag << ": a track sat on static structure";
   }
   // Issue 5: +-1 on all 8 (above) and exact on >= 6. Today exact on 7;
-  // example 8 counts 5 for 4 people (README "Tracking").
+  // example 8 counts 5 for 4 people (docs/tracking.md).
   EXPECT_GE(exact, 6);
 }
 

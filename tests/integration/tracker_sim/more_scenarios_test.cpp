@@ -16,7 +16,7 @@ void print(const std::string& name, const ScenarioScore& s) {
 }
 
 // Targets of issue 5: MOTA >= 0.95 and IDF1 >= 0.90 (all five runs: MOTA
-// 0.986-0.991, IDF1 0.971-0.973; README "Tracking").
+// 0.986-0.991, IDF1 0.971-0.973; docs/tracking.md).
 TEST(MoreScenarios, Multi) {
   const ScenarioScore s = scoreScenario("multi", 1);
   print("multi", s);

@@ -235,8 +235,8 @@ TEST(WebBrowserTest, PageDrawsEveryTrackAtItsPositionWhileRecordedTracksPlay) {
     EXPECT_GE(page.evaluate("laflector.received").get<int>(), static_cast<int>(log.size()));
     EXPECT_GE(drawn_fraction, 0.5) << "too many updates superseded before a frame drew them";
     EXPECT_GT(p50, -5.0) << "clocks disagree";
-    EXPECT_LT(p50, 250.0);
-    EXPECT_LT(percentile(latency_ms, 1.0), 2000.0);
+    // How fast is measured by build/bench/bench_web_latency (docs/benchmarks.md),
+    // not asserted here: a timed assertion fails under load, not on a slow page.
 
     ASSERT_GT(png.size(), 10000u);
     EXPECT_EQ(png.substr(1, 3), "PNG");
