@@ -55,12 +55,7 @@ bool MotionWatch::add(const sensors::Scan& scan) {
   cur.mark_as_modified();
   bool verdict = false;
   if (impl_->reference && scan.stamp_ns > impl_->reference_ns) {  // (time going back: start again)
-    mrpt::slam::CICP::TReturnInfo info;
-    const auto pdf = impl_->icp.Align(&*impl_->reference, &cur, mrpt::poses::CPose2D(0, 0, 0), info);
-    const mrpt::poses::CPose2D d = pdf->getMeanVal();
     ++checks_;
-    last_motion_m_ = std::hypot(d.x(), d.y());
-    last_turn_deg_ = geometry::radToDeg(std::abs(d.phi()));
     int both = 0, still = 0;
     if (impl_->reference_ranges.size() == ranges.size())
       for (std::size_t i = 0; i < ranges.size(); ++i) {
@@ -71,9 +66,22 @@ bool MotionWatch::add(const sensors::Scan& scan) {
       }
     last_still_ = both > 0 ? static_cast<double>(still) / both : 0.0;
     const bool unsettled = last_still_ < options_.max_still_fraction;
-    const bool matched_motion = info.goodness < options_.min_goodness || last_motion_m_ > options_.min_motion_m ||
-                                last_turn_deg_ > options_.min_turn_deg;
-    const bool moved = unsettled && matched_motion;
+    // Scan matching only when the background did not settle: a settled
+    // check is "not moving" whatever the match says (the two must agree),
+    // and the match is most of the cost (a static site's sensors settle).
+    bool moved = false;
+    if (unsettled) {
+      mrpt::slam::CICP::TReturnInfo info;
+      const auto pdf = impl_->icp.Align(&*impl_->reference, &cur, mrpt::poses::CPose2D(0, 0, 0), info);
+      const mrpt::poses::CPose2D d = pdf->getMeanVal();
+      last_motion_m_ = std::hypot(d.x(), d.y());
+      last_turn_deg_ = geometry::radToDeg(std::abs(d.phi()));
+      moved = info.goodness < options_.min_goodness || last_motion_m_ > options_.min_motion_m ||
+              last_turn_deg_ > options_.min_turn_deg;
+    } else {
+      last_motion_m_ = 0.0;
+      last_turn_deg_ = 0.0;
+    }
     streak_ = moved ? streak_ + 1 : 0;
     if (streak_ >= options_.moving_checks) {
       moving_ = true;
