@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -120,8 +121,10 @@ class BackgroundSurfaces {
       }
       sensors_.push_back(std::move(x));
     }
+    near_ = Near(sensors_);
   }
   bool on(const Eigen::Vector2d& p_site) const {
+    if (!near_.mayBeOn(p_site)) return false;
     for (const Sensor& x : sensors_) {
       // x.T_inv * p_site, as Pose2::operator* computes it.
       const Eigen::Vector2d p(x.T_inv.x + x.c * p_site.x() - x.s * p_site.y(),
@@ -157,7 +160,64 @@ class BackgroundSurfaces {
       return -1;
     }
   };
+  // Where on() can hold at all: a coarse site-frame grid marking every cell
+  // within one cell of a point sampled (closer than a quarter cell apart)
+  // over each surface's region (its beam +-1.5 beams, its range +-the
+  // margin). Most rows, people in the open, are answered "no" by one look
+  // instead of an atan2 per sensor; every other row gets the exact test.
+  class Near {
+   public:
+    Near() = default;
+    explicit Near(const std::vector<Sensor>& sensors) {
+      std::vector<Eigen::Vector2d> pts;
+      for (const Sensor& x : sensors) {
+        const geometry::Pose2 T = x.T_inv.inverse();
+        const double inc = std::abs(static_cast<double>(x.increment));
+        for (int b = 0; b < x.beams; ++b) {
+          const double a = static_cast<double>(x.angle_min) + b * static_cast<double>(x.increment);
+          for (std::size_t j = x.first[b]; j < x.first[b + 1]; ++j) {
+            const double r = x.ranges[j];
+            if (!std::isfinite(r)) continue;
+            const double r_out = r + kStaticMarginM;
+            const int steps = std::max(2, static_cast<int>(std::ceil(3.0 * inc * r_out / (0.25 * kCellM))));
+            for (int i = 0; i <= steps; ++i) {
+              const double t = a + inc * (-1.5 + 3.0 * i / steps);
+              const double c = std::cos(t), sn = std::sin(t);
+              for (double rr : {r - kStaticMarginM, r - 0.5 * kStaticMarginM, r, r + 0.5 * kStaticMarginM, r_out})
+                if (rr >= 0) pts.push_back(T * Eigen::Vector2d(rr * c, rr * sn));
+            }
+          }
+        }
+      }
+      if (pts.empty()) return;
+      x0_ = y0_ = std::numeric_limits<double>::infinity();
+      double x1 = -x0_, y1 = -y0_;
+      for (const auto& q : pts) x0_ = std::min(x0_, q.x()), y0_ = std::min(y0_, q.y()), x1 = std::max(x1, q.x()), y1 = std::max(y1, q.y());
+      x0_ -= 2 * kCellM, y0_ -= 2 * kCellM;
+      nx_ = static_cast<int>((x1 - x0_) / kCellM) + 3;
+      ny_ = static_cast<int>((y1 - y0_) / kCellM) + 3;
+      mark_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
+      for (const auto& q : pts) {
+        const int cx = static_cast<int>((q.x() - x0_) / kCellM), cy = static_cast<int>((q.y() - y0_) / kCellM);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) mark_[static_cast<std::size_t>(cy + dy) * nx_ + (cx + dx)] = 1;
+      }
+    }
+    bool mayBeOn(const Eigen::Vector2d& p) const {
+      if (mark_.empty()) return false;
+      const double fx = (p.x() - x0_) / kCellM, fy = (p.y() - y0_) / kCellM;
+      if (!(fx >= 0 && fy >= 0 && fx < nx_ && fy < ny_)) return false;
+      return mark_[static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx)] != 0;
+    }
+
+   private:
+    static constexpr double kCellM = 0.25;
+    double x0_ = 0, y0_ = 0;
+    int nx_ = 0, ny_ = 0;
+    std::vector<uint8_t> mark_;
+  };
   std::vector<Sensor> sensors_;
+  Near near_;
 };
 
 // The output stage on a thread of its own: the tracker's updates (copied,
@@ -234,21 +294,28 @@ class LongestStay {
  public:
   template <typename On>
   void add(int64_t stamp_ns, int64_t id, const Eigen::Vector2d& p, On&& on) {
-    auto it = run_.find(id);
+    if (id < 0) return;
+    const auto k = static_cast<std::size_t>(id);
     if (!on(p)) {
-      if (it != run_.end()) run_.erase(it);
+      if (k < run_.size()) run_[k].on = false;
       return;
     }
-    if (it == run_.end()) it = run_.emplace(id, std::make_pair(stamp_ns, stamp_ns)).first;
-    it->second.second = stamp_ns;
-    const double d = nsToSeconds(it->second.second - it->second.first);
-    if (d > best_.s) best_ = {d, id, nsToSeconds(it->second.first), p};
+    if (k >= run_.size()) run_.resize(std::max(k + 1, 2 * run_.size()));
+    Run& x = run_[k];
+    if (!x.on) x = {stamp_ns, stamp_ns, true};
+    x.last = stamp_ns;
+    const double d = nsToSeconds(x.last - x.start);
+    if (d > best_.s) best_ = {d, id, nsToSeconds(x.start), p};
   }
   const Stay& best() const { return best_; }
 
  private:
+  struct Run {
+    int64_t start = 0, last = 0;
+    bool on = false;  ///< the track's current run is on it
+  };
   Stay best_;
-  std::map<int64_t, std::pair<int64_t, int64_t>> run_;  // id -> (start, last) of the current run
+  std::vector<Run> run_;  // by track id (ids count up from 1)
 };
 
 // Static structure is what the site's evidence grid holds as static (by the
