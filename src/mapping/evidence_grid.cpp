@@ -187,14 +187,18 @@ EvidenceGrid::~EvidenceGrid() = default;
 EvidenceGrid::EvidenceGrid(EvidenceGrid&&) noexcept = default;
 EvidenceGrid& EvidenceGrid::operator=(EvidenceGrid&&) noexcept = default;
 
-bool EvidenceGrid::insertScan(int sensor, const sensors::Scan& scan, const geometry::Pose2& T, const BackgroundModel* bg) {
+bool EvidenceGrid::wouldInsert(int sensor, const sensors::Scan& scan) const {
   if (sensor < 0 || scan.size() == 0) return false;
+  if (static_cast<int>(last_insert_ns_.size()) <= sensor) return true;
+  const int64_t last = last_insert_ns_[static_cast<std::size_t>(sensor)];
+  return !(last >= 0 && scan.stamp_ns >= last &&
+           static_cast<double>(scan.stamp_ns - last) < options_.update_period_s * 1e9);
+}
+
+bool EvidenceGrid::insertScan(int sensor, const sensors::Scan& scan, const geometry::Pose2& T, const BackgroundModel* bg) {
+  if (!wouldInsert(sensor, scan)) return false;
   if (static_cast<int>(last_insert_ns_.size()) <= sensor) last_insert_ns_.resize(sensor + 1, -1);
-  int64_t& last = last_insert_ns_[sensor];
-  if (last >= 0 && scan.stamp_ns >= last &&
-      static_cast<double>(scan.stamp_ns - last) < options_.update_period_s * 1e9)
-    return false;
-  last = scan.stamp_ns;
+  last_insert_ns_[static_cast<std::size_t>(sensor)] = scan.stamp_ns;
   // This insertion's beams: every beam_step-th, starting one further at each
   // insertion of this sensor, so that all beams take turns.
   if (static_cast<int>(turn_.size()) <= sensor) turn_.resize(sensor + 1, 0);

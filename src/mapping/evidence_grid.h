@@ -104,6 +104,10 @@ class EvidenceGrid {
   /// update_period_s old (scan stamps). `background` (may be null) bounds the
   /// free evidence of no-return beams. Returns true when inserted. The grid
   /// grows to cover the rays' ends (returns, and no-return beams' free limits).
+  /// Whether insertScan(sensor, scan, ...) would insert now (its period
+  /// rule alone: the scan stamps). The grid changes only at such scans, so
+  /// the scans between two of them read the same grid (parallel extraction).
+  bool wouldInsert(int sensor, const sensors::Scan& scan) const;
   bool insertScan(int sensor, const sensors::Scan& scan, const geometry::Pose2& T_site_sensor,
                   const BackgroundModel* background);
 

@@ -14,6 +14,7 @@
 #include "common/bounded_queue.h"
 #include "common/error.h"
 #include "common/progress.h"
+#include "common/task_pool.h"
 #include "common/time.h"
 #include "platform/motion_watch.h"
 #include "platform/platform_poses.h"
@@ -281,6 +282,38 @@ class StagedSink {
   std::thread thread_;
 };
 
+// Scans read ahead into a fixed set of buffers and handed to the pipeline
+// in batches (off: threads 0, every scan goes its own way).
+class ScanBatch {
+ public:
+  explicit ScanBatch(int threads) {
+    if (threads < 2) return;
+    pool_ = std::make_unique<TaskPool>(threads);
+    held_.resize(kSize);
+    batch_.reserve(kSize);
+  }
+  bool on() const { return pool_ != nullptr; }
+  /// Where the next scan is read into: `own` when off.
+  sensors::Scan& slot(sensors::Scan& own) { return on() ? held_[batch_.size()] : own; }
+  /// Keeps the scan just read into slot() for sensor s; true: the batch is full.
+  bool add(int s) {
+    batch_.push_back({s, &held_[batch_.size()]});
+    return batch_.size() == held_.size();
+  }
+  /// fn(scans, pool) on what is kept, then empty.
+  template <typename Fn>
+  void run(Fn&& fn) {
+    if (!batch_.empty()) fn(batch_, *pool_);
+    batch_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kSize = 256;
+  std::unique_ptr<TaskPool> pool_;
+  std::vector<sensors::Scan> held_;
+  std::vector<TrackerPipeline::SensorScan> batch_;
+};
+
 struct Stay {
   double s = 0;
   int64_t track = -1;
@@ -470,16 +503,26 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
                          det ? det->background() : nullptr);
   };
   sensors::Scan scan;
+  // --threads >= 2 on a static site: the sensors' extraction side by side
+  // (TrackerPipeline::warmUpScans, addScans), in batches of scans read ahead.
+  ScanBatch batch(threads >= 2 && !poser && !own_grid ? threads : 0);
+  auto warmUp = [&](const std::vector<TrackerPipeline::SensorScan>& b, TaskPool& pool) { pipe.warmUpScans(b, pool); };
+  auto track = [&](const std::vector<TrackerPipeline::SensorScan>& b, TaskPool& pool) { pipe.addScans(b, pool); };
   // Warm-up pass: backgrounds from the start of the recording.
   if (o.warmup_s > 0.0 && popt.detector.use_background) {
     bool first = true;
     int64_t t0 = 0;
-    while (source->next(scan)) {
-      if (first) t0 = scan.stamp_ns;
+    while (source->next(batch.slot(scan))) {
+      const sensors::Scan& sc = batch.slot(scan);
+      if (first) t0 = sc.stamp_ns;
       first = false;
-      if (std::isfinite(o.warmup_s) && scan.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
-      const int s = sensorOf(scan);
-      if (s >= 0 && !isMoving(s, scan)) {
+      if (std::isfinite(o.warmup_s) && sc.stamp_ns - t0 > secondsToNs(o.warmup_s)) break;
+      const int s = sensorOf(sc);
+      if (s >= 0 && !isMoving(s, sc)) {
+        if (batch.on()) {
+          if (batch.add(s)) batch.run(warmUp);
+          continue;
+        }
         if (poser) {
           const auto T = poser->place(s, scan);
           if (!T) continue;
@@ -489,6 +532,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
         measureScan(s, scan);
       }
     }
+    batch.run(warmUp);
     source.reset();  // one recording open at a time
     source = openSource();
     poser = newPoser();  // the tracking pass reads the scans again from the start
@@ -499,14 +543,27 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   int64_t first_ns = 0, last_ns = 0;
   bool any = false;
   SkipCounter topic_skips("laflector-tracker", o.quiet ? 0 : 3);
-  while (source->next(scan)) {
-    const int s = sensorOf(scan);
+  while (source->next(batch.slot(scan))) {
+    const sensors::Scan& sc = batch.slot(scan);
+    const int s = sensorOf(sc);
     if (s < 0) {
-      topic_skips.skip("topic not in the site", scan.topic);
+      topic_skips.skip("topic not in the site", sc.topic);
       continue;
     }
-    if (isMoving(s, scan)) {
+    if (isMoving(s, sc)) {
       topic_skips.skip("scan of a moving sensor (static site)", site.sensors[s].name);
+      continue;
+    }
+    if (batch.on()) {
+      if (fed_topic[s].empty()) fed_topic[s] = sc.topic;
+      if (!any) first_ns = sc.stamp_ns;
+      any = true;
+      first_ns = std::min(first_ns, sc.stamp_ns);
+      last_ns = std::max(last_ns, sc.stamp_ns);
+      if (batch.add(s)) batch.run(track);
+      const double f = source->progress();
+      if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
+      if (f >= 0 && o.on_progress) o.on_progress(f);
       continue;
     }
     if (poser) {
@@ -529,6 +586,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     if (f >= 0) progress.update(static_cast<int64_t>(f * 1000));
     if (f >= 0 && o.on_progress) o.on_progress(f);
   }
+  batch.run(track);
   pipe.flush();
   if (staged) staged->finish();  // every update written (rethrows the writer's error)
   if (smoother) {

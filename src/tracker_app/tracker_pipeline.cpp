@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <optional>
 
@@ -240,35 +241,189 @@ void TrackerPipeline::setSensorPose(int sensor, const geometry::Pose2& T_site_se
 }
 
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
-  if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return;
-  if (!sensors::checkScan(scan).empty()) return;
+  detection::SensorDetections dets;
+  const WarmUpStep step = warmUpExtract(sensor, scan, dets);
+  warmUpMerge(sensor, scan, step, dets);
+}
+
+TrackerPipeline::WarmUpStep TrackerPipeline::warmUpExtract(int sensor, const sensors::Scan& scan,
+                                                           detection::SensorDetections& dets) {
+  if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return WarmUpStep::kNothing;
+  if (!sensors::checkScan(scan).empty()) return WarmUpStep::kNothing;
   checkReference(sensor, scan);
-  if (bump_ && !bump_->matchesReference(sensor, scan)) return;  // moved since calibration: not this background
+  if (bump_ && !bump_->matchesReference(sensor, scan)) return WarmUpStep::kNothing;  // moved since calibration: not this background
   auto& det = detectorFor(sensor);
-  if (!det.background()) {
-    // A sensor on a moving platform learns no background: the warm-up pass
-    // builds what stays put in the evidence grid.
-    if (options_.moving_platform) addEvidence(sensor, scan);
-    return;
-  }
+  // A sensor on a moving platform learns no background: the warm-up pass
+  // builds what stays put in the evidence grid.
+  if (!det.background()) return options_.moving_platform ? WarmUpStep::kEvidenceOnly : WarmUpStep::kNothing;
   try {
-    const auto dets = det.process(scan);
-    addEvidence(sensor, scan);
-    // Clutter counts from 3 s on: people standing at the very start walk
-    // off soon; clutter stays.
-    if (warmup_first_ns_.empty()) warmup_first_ns_.assign(site_.sensors.size(), -1);
-    if (warmup_first_ns_[sensor] < 0) warmup_first_ns_[sensor] = scan.stamp_ns;
-    if (scan.stamp_ns - warmup_first_ns_[sensor] < 3 * kNsPerS) return;
-    clutter_.addScan();
-    const auto T = site_.sensors[sensor].poseOrIdentity();
-    for (const auto& d : dets.detections)
-      if (!d.off_reference) clutter_.addDetection(T * d.position_m);  // a person off the empty site is no clutter
+    dets = det.process(scan);
   } catch (const InputError&) {
     // Geometry changed mid-recording: the tracking pass restarts it anyway.
+    return WarmUpStep::kNothing;
+  }
+  return WarmUpStep::kLearnt;
+}
+
+void TrackerPipeline::warmUpMerge(int sensor, const sensors::Scan& scan, WarmUpStep step,
+                                  const detection::SensorDetections& dets) {
+  if (step == WarmUpStep::kNothing) return;
+  addEvidence(sensor, scan);
+  if (step == WarmUpStep::kEvidenceOnly) return;
+  // Clutter counts from 3 s on: people standing at the very start walk
+  // off soon; clutter stays.
+  if (warmup_first_ns_.empty()) warmup_first_ns_.assign(site_.sensors.size(), -1);
+  if (warmup_first_ns_[sensor] < 0) warmup_first_ns_[sensor] = scan.stamp_ns;
+  if (scan.stamp_ns - warmup_first_ns_[sensor] < 3 * kNsPerS) return;
+  clutter_.addScan();
+  const auto T = site_.sensors[sensor].poseOrIdentity();
+  for (const auto& d : dets.detections)
+    if (!d.off_reference) clutter_.addDetection(T * d.position_m);  // a person off the empty site is no clutter
+}
+
+void TrackerPipeline::warmUpScans(const std::vector<SensorScan>& scans, TaskPool& pool) {
+  // Each sensor's scans go through its own detector in order, sensors side
+  // by side. What couples them is the evidence grid, which the extraction
+  // reads: it changes only at a scan whose insertion is due (wouldInsert),
+  // so the scans up to and including the next such scan form a segment that
+  // reads one grid; the segment's grid and clutter steps then run in scan
+  // order. The same state as warmUp() scan by scan, for any pool.
+  const std::size_t n = scans.size();
+  const std::size_t sensors = site_.sensors.size();
+  std::vector<detection::SensorDetections> dets(n);
+  std::vector<WarmUpStep> steps(n, WarmUpStep::kNothing);
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<std::vector<std::size_t>> groups(sensors + 1);  // by sensor; the last: not a site sensor
+  std::vector<std::size_t> used;
+  std::size_t i = 0;
+  while (i < n) {
+    std::size_t end = i;
+    while (end < n) {
+      const SensorScan& x = scans[end++];
+      if (evidence_ && evidence_->wouldInsert(x.sensor, *x.scan)) break;
+    }
+    used.clear();
+    for (std::size_t k = i; k < end; ++k) {
+      const int s = scans[k].sensor;
+      const std::size_t g = s >= 0 && static_cast<std::size_t>(s) < sensors ? static_cast<std::size_t>(s) : sensors;
+      if (groups[g].empty()) used.push_back(g);
+      groups[g].push_back(k);
+    }
+    pool.run(used.size(), [&](std::size_t u) {
+      for (std::size_t k : groups[used[u]]) {
+        try {
+          steps[k] = warmUpExtract(scans[k].sensor, *scans[k].scan, dets[k]);
+        } catch (...) {
+          errors[k] = std::current_exception();
+          return;  // as one by one: nothing of this sensor after its error
+        }
+      }
+    });
+    for (std::size_t g : used) groups[g].clear();
+    for (std::size_t k = i; k < end; ++k) {
+      if (errors[k]) std::rethrow_exception(errors[k]);
+      warmUpMerge(scans[k].sensor, *scans[k].scan, steps[k], dets[k]);
+      dets[k] = {};
+    }
+    i = end;
   }
 }
 
-void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
+/// One scan's extraction done ahead (addScans): what addScan reads of the
+/// detector right after process().
+struct TrackerPipeline::Extracted {
+  bool done = false;  ///< false: extract in order (addScan does it all)
+  bool failed = false;  ///< process() threw InputError (done stays true: addScan handles it so)
+  std::string input_error;
+  detection::SensorDetections dets;
+  std::shared_ptr<std::vector<uint8_t>> person;
+  std::vector<detection::Detection> absorbed;
+};
+
+bool TrackerPipeline::extractAhead(int sensor, const sensors::Scan& scan, Extracted& x) {
+  if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return true;
+  if (!sensors::checkScan(scan).empty()) return true;  // addScan counts it
+  checkReference(sensor, scan);  // (throws: addScan throws it in order)
+  auto& det = detectorFor(sensor);
+  try {
+    x.dets = det.process(scan);
+  } catch (const InputError& e) {
+    x.failed = x.done = true;
+    x.input_error = e.what();
+    return false;  // addScan restarts the detector: this sensor's next scans in order
+  }
+  x.person = personBeams(det, scan);
+  x.absorbed = det.absorbedDetections();
+  x.done = true;
+  return true;
+}
+
+std::shared_ptr<std::vector<uint8_t>> TrackerPipeline::personBeams(const detection::DetectionPipeline& det,
+                                                                    const sensors::Scan& scan) {
+  auto person = std::make_shared<std::vector<uint8_t>>(scan.size(), 1);
+  const auto& states = det.beamStates();
+  if (states.size() == scan.size())
+    for (std::size_t i = 0; i < states.size(); ++i)
+      (*person)[i] = states[i] == mapping::BeamState::kForeground || states[i] == mapping::BeamState::kUnknown;
+  return person;
+}
+
+bool TrackerPipeline::canExtractAhead() const {
+  if (options_.moving_platform) return false;
+  if (bump_)
+    for (std::size_t k = 0; k < site_.sensors.size(); ++k)
+      if (bump_->watch(static_cast<int>(k)).hasReference()) return false;  // it may restart a detector before its scan
+  return true;
+}
+
+void TrackerPipeline::addScans(const std::vector<SensorScan>& scans, TaskPool& pool) {
+  if (!canExtractAhead() || pool.threads() < 2) {
+    for (const SensorScan& x : scans) addScan(x.sensor, *x.scan);
+    return;
+  }
+  // As warmUpScans: segments that read one evidence grid, each sensor's
+  // extraction of a segment in order on the pool, then addScan's other
+  // steps in scan order with what was extracted.
+  const std::size_t n = scans.size();
+  const std::size_t sensors = site_.sensors.size();
+  std::vector<Extracted> ex(n);
+  std::vector<std::vector<std::size_t>> groups(sensors + 1);
+  std::vector<std::size_t> used;
+  std::size_t i = 0;
+  while (i < n) {
+    std::size_t end = i;
+    while (end < n) {
+      const SensorScan& x = scans[end++];
+      if (evidence_ && evidence_->wouldInsert(x.sensor, *x.scan)) break;
+    }
+    used.clear();
+    for (std::size_t k = i; k < end; ++k) {
+      const int s = scans[k].sensor;
+      const std::size_t g = s >= 0 && static_cast<std::size_t>(s) < sensors ? static_cast<std::size_t>(s) : sensors;
+      if (groups[g].empty()) used.push_back(g);
+      groups[g].push_back(k);
+    }
+    pool.run(used.size(), [&](std::size_t u) {
+      if (used[u] == sensors) return;  // not a site sensor: addScan skips it
+      try {
+        for (std::size_t k : groups[used[u]])
+          if (!extractAhead(scans[k].sensor, *scans[k].scan, ex[k])) return;
+      } catch (...) {
+        // addScan meets the same error at that scan, in order.
+      }
+    });
+    for (std::size_t g : used) groups[g].clear();
+    for (std::size_t k = i; k < end; ++k) {
+      addScan(scans[k].sensor, *scans[k].scan, ex[k].done ? &ex[k] : nullptr);
+      ex[k] = {};
+    }
+    i = end;
+  }
+}
+
+void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) { addScan(sensor, scan, nullptr); }
+
+void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan, Extracted* pre) {
   if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) {
     skips_.skip("scan of a sensor not in the site", scan.topic);
     return;
@@ -317,7 +472,9 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
   }
   detection::SensorDetections dets;
   try {
-    dets = det->process(scan);
+    if (pre && pre->failed) throw InputError(pre->input_error);
+    if (pre) dets = std::move(pre->dets);
+    else dets = det->process(scan);
     addEvidence(sensor, scan);
   } catch (const InputError& e) {
     // The scan geometry changed (a sensor replaced or reconfigured): start a
@@ -328,15 +485,11 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) {
     det = newDetector(sensor);
     return;
   }
-  auto person = std::make_shared<std::vector<uint8_t>>(scan.size(), 1);
-  const auto& states = det->beamStates();
-  if (states.size() == scan.size())
-    for (std::size_t i = 0; i < states.size(); ++i)
-      (*person)[i] = states[i] == mapping::BeamState::kForeground || states[i] == mapping::BeamState::kUnknown;
+  std::shared_ptr<std::vector<uint8_t>> person = pre ? std::move(pre->person) : personBeams(*det, scan);
   has_scans_[sensor] = 1;
   Item item;
   tracking::MeasurementBatch shapes;
-  addAgreedShapes(sensor, scan.stamp_ns, det->absorbedDetections(), shapes);
+  addAgreedShapes(sensor, scan.stamp_ns, pre ? pre->absorbed : det->absorbedDetections(), shapes);
   if (!shapes.measurements.empty()) {
     // Their returns are a person's, not static structure: a beam ending on
     // them hides what is behind (occlusion reasoning).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calibration/bump_check.h"
+#include "common/task_pool.h"
 #include "common/skip_counter.h"
 #include "detection/detection.h"
 #include "detection/detection_pipeline.h"
@@ -107,6 +108,23 @@ class TrackerPipeline {
   /// its detections, without tracking (offline warm-up pass over the start
   /// of a recording).
   void warmUp(int sensor, const sensors::Scan& scan);
+  /// warmUp() of every scan in `scans` (in that order; each Scan stays
+  /// valid during the call), the per-sensor extraction spread over `pool`:
+  /// the same backgrounds, grid and clutter as warmUp() one by one, for any
+  /// pool size. Not for sensors on a moving platform (their pose is set
+  /// scan by scan).
+  struct SensorScan {
+    int sensor;
+    const sensors::Scan* scan;
+  };
+  void warmUpScans(const std::vector<SensorScan>& scans, TaskPool& pool);
+  /// addScan() of every scan in `scans`, in that order, the per-sensor
+  /// extraction spread over `pool` (segments that read one evidence grid,
+  /// as warmUpScans): the same updates, tracks and counters as addScan()
+  /// one by one. One by one anyway on a moving platform or with a
+  /// bumped-sensor reference (the guard may restart a detector before its
+  /// scan).
+  void addScans(const std::vector<SensorScan>& scans, TaskPool& pool);
   /// Detections computed elsewhere (DETECTIONS_<name>); ignored for a sensor
   /// whose scans are tracked (counted).
   void addDetections(int sensor, const detection::SensorDetections& dets);
@@ -147,6 +165,21 @@ class TrackerPipeline {
   /// A fresh detector (no background) for sensor `sensor` with the pipeline's options.
   std::unique_ptr<detection::DetectionPipeline> newDetector(int sensor) const;
   void runReleased(std::vector<Item>&& items);
+  struct Extracted;
+  /// The extraction half of addScan (this sensor's detector only); false:
+  /// process() threw InputError (x says so: addScan restarts the detector,
+  /// and this sensor's later scans of the segment are extracted in order).
+  bool extractAhead(int sensor, const sensors::Scan& scan, Extracted& x);
+  void addScan(int sensor, const sensors::Scan& scan, Extracted* pre);
+  bool canExtractAhead() const;
+  static std::shared_ptr<std::vector<uint8_t>> personBeams(const detection::DetectionPipeline& det,
+                                                           const sensors::Scan& scan);
+  /// warmUp() in two halves: the sensor's own extraction (reads the grid,
+  /// touches only this sensor's detector: parallel across sensors), then the
+  /// shared grid and clutter map (in scan order).
+  enum class WarmUpStep { kNothing, kEvidenceOnly, kLearnt };
+  WarmUpStep warmUpExtract(int sensor, const sensors::Scan& scan, detection::SensorDetections& dets);
+  void warmUpMerge(int sensor, const sensors::Scan& scan, WarmUpStep step, const detection::SensorDetections& dets);
   /// Adds a scan of `sensor` (already processed by its detector) to the evidence grid.
   void addEvidence(int sensor, const sensors::Scan& scan);
   void refreshSiteHull(int64_t now_ns);

@@ -116,6 +116,38 @@ TEST(OfflineOutput, SameBytesForAnyThreadCount) {
   std::filesystem::remove_all(dir);
 }
 
+// --threads N also runs the sensors' extraction side by side, in both
+// passes (TrackerPipeline::warmUpScans / addScans: segments of scans that
+// read one evidence grid): the crowd hall (6 LiDARs, 30 people), where a
+// sensor's scans interleave with five others', gives the bytes of
+// --threads 1 for every N, odd ones and more threads than cores included.
+TEST(OfflineOutput, CrowdSameBytesForAnyThreadCount) {
+  const std::string dir = makeTempDir("offline_out_crowd_threads");
+  const auto sim = runCommand(binDir() + "/laflector-sim --scenario crowd --run 1 --duration 20 --out " + dir + "/sim", 300);
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string args = "--site " + dir + "/sim/site.yaml --input " + dir + "/sim/scans.lcmlog";
+  const Digests one = trackDigests(args + " --threads 1", dir, "crowd_1");
+  EXPECT_GT(readFile(dir + "/crowd_1.csv").size(), 100000u) << "crowd: too few rows to compare";
+  for (const char* n : {"2", "3", "5"}) {
+    const Digests d = trackDigests(args + " --threads " + n, dir, std::string("crowd_") + n);
+    EXPECT_EQ(d.csv, one.csv) << "crowd, --threads " << n;
+    EXPECT_EQ(d.summary, one.summary) << "crowd, --threads " << n << ":\n" << readFile(dir + "/crowd_" + n + ".json");
+  }
+  // A real recording whose evidence grid flags static returns: the scans
+  // after one of the grid's insertions must read the grid with it (a
+  // segment ends there; segments cut anywhere else change its tracks).
+  if (const std::string bag = laflector::testing::dataFile("ros1/stationary_populated_3.bag"); !bag.empty()) {
+    const std::string real = "--site " + oneSensorSite(dir) + " --input " + bag;
+    const Digests one_real = trackDigests(real + " --threads 1", dir, "populated_1");
+    for (const char* n : {"2", "3"}) {
+      const Digests d = trackDigests(real + " --threads " + n, dir, std::string("populated_") + n);
+      EXPECT_EQ(d.csv, one_real.csv) << "stationary_populated_3, --threads " << n;
+      EXPECT_EQ(d.summary, one_real.summary) << "stationary_populated_3, --threads " << n;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Several --input (or a folder): one output of each kind per recording,
 // OUT_<name>.ext, each the same bytes as the recording tracked alone; a
 // table with a row per recording; a recording that fails fails the run
