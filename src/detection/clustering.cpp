@@ -15,6 +15,7 @@ void ClusterOptions::validate(const std::string& where) const {
   if (!(split_beam_factor >= 0)) fail("split_beam_factor must be >= 0");
   if (max_gap_beams < 0 || max_gap_beams > 16) fail("max_gap_beams must be in [0, 16]");
   if (min_points < 1) fail("min_points must be >= 1");
+  if (!(min_width_m >= 0 && min_width_m <= 1)) fail("min_width_m must be in [0, 1]");
   if (!(sigma_floor_m > 0)) fail("sigma_floor_m must be > 0");
 }
 
@@ -64,8 +65,18 @@ void clusterPoints(const sensors::Scan& scan, const std::vector<int>& beams, con
   int last = -1;  // beam of the last point in cur
   Eigen::Vector2d last_p(0, 0);
   double last_r = 0.0;
+  const double dtheta = std::abs(static_cast<double>(scan.angle_increment_rad));
+  auto enough = [&]() {
+    const int n = static_cast<int>(cur.points.size());
+    if (n < o.min_points) return false;
+    if (o.min_width_m <= 0.0 || dtheta <= 0.0) return true;
+    double r = 0.0;
+    for (const int b : cur.beams) r += scan.ranges_m[static_cast<std::size_t>(b)];
+    r /= n;
+    return n >= static_cast<int>(o.min_width_m / (std::max(r, 0.05) * dtheta));
+  };
   auto flush = [&]() {
-    if (static_cast<int>(cur.points.size()) >= o.min_points) {
+    if (enough()) {
       computeClusterStats(cur, o.sigma_floor_m);
       out.push_back(std::move(cur));
       cur = fresh();

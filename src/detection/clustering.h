@@ -26,6 +26,13 @@ struct ClusterOptions {
   /// Clusters with fewer points are dropped (isolated mixed pixels, noise).
   /// 2, not more: a leg 7 m away from a 0.5 deg scanner is two beams wide.
   int min_points = 2;
+  /// A cluster must also hold the beams a surface this wide covers at its
+  /// range: floor(min_width_m / (r * |dtheta|)) points (r its mean range) [m].
+  /// A leg 0.1 m wide 1 m from a 0.35 deg scanner returns ~16 beams, so a
+  /// 3-point cluster there is no leg (sunlit outdoor speckle, dust); 7 m away
+  /// the rule asks for no more than min_points. 0 = off (the default; a
+  /// sensor on a moving platform turns it on: detection/moving_sensor.h).
+  double min_width_m = 0.0;
   /// Floor of a cluster's position covariance, per axis [m].
   double sigma_floor_m = 0.03;
 

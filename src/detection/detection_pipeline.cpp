@@ -42,6 +42,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
     x.split_beam_factor = c->get<double>("split_beam_factor", x.split_beam_factor);
     x.max_gap_beams = c->get<int>("max_gap_beams", x.max_gap_beams);
     x.min_points = c->get<int>("min_points", x.min_points);
+    x.min_width_m = c->get<double>("min_width_m", x.min_width_m);
     x.sigma_floor_m = c->get<double>("sigma_floor_m", x.sigma_floor_m);
     c->finish();
   }

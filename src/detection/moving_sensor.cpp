@@ -14,6 +14,7 @@ MovingSensorOptions MovingSensorOptions::fromMap(StrictMap& m) {
   o.evidence_beam_step = m.get<int>("evidence_beam_step", o.evidence_beam_step);
   o.evidence_static_min_hits = m.get<int>("evidence_static_min_hits", o.evidence_static_min_hits);
   o.evidence_with_map = m.get<bool>("evidence_with_map", o.evidence_with_map);
+  o.cluster_min_width_m = m.get<double>("cluster_min_width_m", o.cluster_min_width_m);
   m.finish();
   o.validate(m.where());
   return o;
@@ -24,6 +25,8 @@ void MovingSensorOptions::validate(const std::string& where) const {
     throw ConfigError(where + ": moving.map_static_radius_m must be in [0, 1]");
   if (!(evidence_update_period_s >= 0.0)) throw ConfigError(where + ": moving.evidence_update_period_s must be >= 0");
   if (evidence_beam_step < 1) throw ConfigError(where + ": moving.evidence_beam_step must be >= 1");
+  if (!(cluster_min_width_m >= 0.0 && cluster_min_width_m <= 1.0))
+    throw ConfigError(where + ": moving.cluster_min_width_m must be in [0, 1]");
   if (evidence_static_min_hits < 1) throw ConfigError(where + ": moving.evidence_static_min_hits must be >= 1");
 }
 
@@ -35,6 +38,7 @@ DetectorOptions forMovingSensor(const DetectorOptions& options, bool has_map) {
   o.evidence.update_period_s = options.moving.evidence_update_period_s;
   o.evidence.beam_step = options.moving.evidence_beam_step;
   o.evidence.static_min_hits = options.moving.evidence_static_min_hits;
+  o.cluster.min_width_m = options.moving.cluster_min_width_m;
   return o;
 }
 

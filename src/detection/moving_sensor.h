@@ -43,6 +43,14 @@ struct MovingSensorOptions {
   /// recording (offline, the warm-up pass sees all of it) and drop them. The
   /// simulated robot: MOTA 0.82-0.98 with the grid, 0.92-0.98 without.
   bool evidence_with_map = false;
+  /// cluster.min_width_m for a moving sensor: a cluster holds at least the
+  /// beams a surface this wide covers at its range [m]. Without a per-beam
+  /// background every return is a candidate, and sunlit outdoor scans are
+  /// full of isolated returns that a 1-beam gap joins into 2-4 point
+  /// clusters (person_following_outdoor: 88 -> 3 identity changes, 15.7 -> 0.8
+  /// false tracks per minute; chosen on its first half: 0.05 / 0.07 / 0.09
+  /// gave 3 / 4 / 2 changes there). 0 = off.
+  double cluster_min_width_m = 0.08;
 
   /// Keys as the fields; unknown keys are a ConfigError naming the key and file.
   static MovingSensorOptions fromMap(StrictMap& m);
@@ -52,7 +60,7 @@ struct MovingSensorOptions {
 /// The detector options for a sensor on a moving platform: no per-beam
 /// background (so no empty-site reference either); the evidence grid fed as
 /// `moving` says, off when the site's map is used (`has_map`) unless
-/// moving.evidence_with_map.
+/// moving.evidence_with_map; cluster.min_width_m = moving.cluster_min_width_m.
 DetectorOptions forMovingSensor(const DetectorOptions& options, bool has_map);
 
 }  // namespace laflector::detection

@@ -54,6 +54,31 @@ TEST(Clustering, FarSparseSurfaceStaysOneClusterNearJumpSplits) {
   EXPECT_NEAR(c2[1].centroid.x(), 1.2, 0.01);
 }
 
+TEST(Clustering, MinWidthDropsClustersNarrowerInBeamsThanASurfaceAtTheirRange) {
+  // 0.35 deg beams (person_following_outdoor's scanner): a 3-point cluster
+  // 1 m away spans 1.8 cm, no leg; min_width_m 0.08 asks for
+  // floor(0.08 / (1 * 0.0061)) = 13 points there and for 2 at 6.5 m.
+  sensors::Scan s;
+  const float dtheta = static_cast<float>(0.35 * 3.14159265 / 180.0);
+  s.angle_min_rad = -0.5f;
+  s.angle_increment_rad = dtheta;
+  s.range_min_m = 0.02f;
+  s.range_max_m = 10.0f;
+  s.ranges_m.assign(200, 0.0f);
+  for (int i = 10; i < 13; ++i) s.ranges_m[i] = 1.0f;    // 3 points at 1 m: speckle
+  for (int i = 40; i < 55; ++i) s.ranges_m[i] = 1.0f;    // 15 points at 1 m: a leg 9 cm wide
+  for (int i = 100; i < 102; ++i) s.ranges_m[i] = 6.5f;  // 2 points at 6.5 m: a leg there
+  ClusterOptions o;
+  EXPECT_EQ(clusterScan(s, allMoving(s), o).size(), 3u);  // off by default
+  o.min_width_m = 0.08;
+  const auto c = clusterScan(s, allMoving(s), o);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].npoints(), 15);
+  EXPECT_EQ(c[1].npoints(), 2);
+  o.min_width_m = -0.1;
+  EXPECT_THROW(o.validate("x"), ConfigError);
+}
+
 TEST(Clustering, NoReturnBeamsNeverBecomePoints) {
   sensors::Scan s;
   s.angle_min_rad = -0.5f;

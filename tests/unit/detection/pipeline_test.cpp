@@ -236,6 +236,12 @@ TEST(DetectorOptions, MovingSensorOptionsAreStrictAndTurnTheBackgroundOff) {
   DetectorOptions with = o;
   with.moving.evidence_with_map = true;
   EXPECT_TRUE(forMovingSensor(with, true).evidence.enabled);
+  // Clusters must cover the beams an 8 cm surface gives at their range
+  // (static sensors: off, as before).
+  EXPECT_DOUBLE_EQ(o.cluster.min_width_m, 0.0);
+  EXPECT_DOUBLE_EQ(no_map.cluster.min_width_m, 0.08);
+  std::ofstream(dir + "/width.yaml") << "moving: {cluster_min_width_m: 1.5}\n";
+  EXPECT_THROW(DetectorOptions::fromYaml(dir + "/width.yaml"), ConfigError);
 }
 
 }  // namespace
