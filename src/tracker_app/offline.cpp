@@ -403,6 +403,15 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   if (site.platform) {
     mounts = platform::resolveMounts(site, odo, &mount_notes);
     popt.moving_platform = site.platform->moves();
+    // The swap repair (tracking/identity_repair.h) judges people's motion in
+    // the site frame under constant velocity. On a moving platform that frame
+    // is the ego-motion estimate, which carries no per-scan trust yet (an
+    // unmatched scan keeps the prior pose with status ok: person_following_outdoor
+    // 74 -> 88 identity changes with the repair): it abstains there.
+    if (popt.moving_platform && popt.tracker.smoothing.swap_repair) {
+      popt.tracker.smoothing.swap_repair = false;
+      mount_notes.push_back("swap repair off: the sensors move, and the site-frame motion it judges is only as good as the ego-motion");
+    }
   } else if (!o.platform_poses_csv.empty()) {
     throw ConfigError("--platform-poses-csv: the site declares no platform (site key 'platform:')");
   }
