@@ -181,11 +181,18 @@ class BackgroundSurfaces {
             if (!std::isfinite(r)) continue;
             const double r_out = r + kStaticMarginM;
             const int steps = std::max(2, static_cast<int>(std::ceil(3.0 * inc * r_out / (0.25 * kCellM))));
+            // The sample directions by one rotation per step (a sine and a
+            // cosine per surface, not per sample: their rounding is far
+            // below a cell).
+            const double t0 = a + T.yaw - 1.5 * inc, dt = 3.0 * inc / steps;  // site frame
+            const double cd = std::cos(dt), sd = std::sin(dt);
+            double c = std::cos(t0), sn = std::sin(t0);
             for (int i = 0; i <= steps; ++i) {
-              const double t = a + inc * (-1.5 + 3.0 * i / steps);
-              const double c = std::cos(t), sn = std::sin(t);
               for (double rr : {r - kStaticMarginM, r - 0.5 * kStaticMarginM, r, r + 0.5 * kStaticMarginM, r_out})
-                if (rr >= 0) pts.push_back(T * Eigen::Vector2d(rr * c, rr * sn));
+                if (rr >= 0) pts.emplace_back(T.x + rr * c, T.y + rr * sn);
+              const double c1 = c * cd - sn * sd;
+              sn = sn * cd + c * sd;
+              c = c1;
             }
           }
         }
