@@ -1,4 +1,6 @@
 // The whole tracking chain on in-memory scenes with known answers.
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -9,11 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "common/task_pool.h"
 #include "common/time.h"
 #include "detection/synthetic_scene.h"
 #include "sensors/sim_room.h"
 #include "testing/test_util.h"
 #include "tracker_app/offline.h"
+#include "tracker_app/tracker_pipeline.h"
 
 namespace laflector::tracker_app {
 namespace {
@@ -90,8 +94,16 @@ struct Walker {
 };
 
 // Two sensors at opposite corners of a 10 x 6 m room, three walkers, two of
-// them crossing in the middle, one walking through both fields of view.
-TEST(PipelineTest, TwoSensorsThreeWalkersGiveThreeTracks) {
+// them crossing in the middle, one walking through both fields of view: the
+// site and its scans in stamp order (3 s of empty room first).
+struct TwoSensorScene {
+  std::vector<Walker> walkers;
+  site::Site site;
+  std::vector<sensors::Scan> scans;
+};
+
+TwoSensorScene twoSensorScene() {
+  TwoSensorScene out;
   const std::vector<Walker> walkers{
       {{1.5, 1.5}, {0.8, 0.35}}, {{0.7, 4.5}, {0.8, -0.35}}, {{8.5, 3.0}, {-0.6, 0.0}}};
   site::Site site;
@@ -135,6 +147,87 @@ TEST(PipelineTest, TwoSensorsThreeWalkersGiveThreeTracks) {
     }
   }
   std::stable_sort(scans.begin(), scans.end(), [](auto& a, auto& b) { return a.stamp_ns < b.stamp_ns; });
+  out.walkers = walkers;
+  out.site = site;
+  out.scans = std::move(scans);
+  return out;
+}
+
+// The sensors' extraction spread over a pool (warmUpScans, addScans) with
+// bad input among the scans: an invalid scan (counted, skipped) and a
+// sensor whose scans change geometry mid-run and back (its background
+// restarted each time) give every update, track and counter of the scans
+// fed one by one (warmUp, addScan), for any pool size.
+TEST(PipelineTest, ParallelExtractionMatchesOneByOneWithBadScans) {
+  TwoSensorScene scene = twoSensorScene();
+  int a_scans = 0;
+  for (auto& sc : scene.scans) {
+    if (sc.topic != "/a/scan") continue;
+    ++a_scans;
+    if (a_scans == 40) sc.angle_increment_rad = 0.0f;  // invalid
+    if (a_scans >= 60 && a_scans < 70) {               // another scan geometry for 1 s
+      sc.ranges_m.resize(481);
+      if (!sc.intensities.empty()) sc.intensities.resize(481);
+    }
+  }
+  auto run = [&](int threads) {
+    TrackerPipeline pipe(scene.site, PipelineOptions{});
+    std::string log;
+    char buf[160];
+    pipe.on_update = [&](const UpdateEvent& ev) {
+      std::snprintf(buf, sizeof buf, "%lld %lld %d:", static_cast<long long>(ev.stamp_ns),
+                    static_cast<long long>(ev.update_seq), ev.sensor);
+      log += buf;
+      for (const auto& t : *ev.tracks) {
+        std::snprintf(buf, sizeof buf, " %lld %.17g %.17g %.17g %.17g", static_cast<long long>(t.id), t.x(0), t.x(1),
+                      t.x(2), t.x(3));
+        log += buf;
+      }
+      log += "\n";
+    };
+    std::vector<TrackerPipeline::SensorScan> all;
+    for (const auto& sc : scene.scans) all.push_back({pipe.sensorFor(sc), &sc});
+    TaskPool pool(threads);
+    if (threads == 1) {
+      for (const auto& x : all) pipe.warmUp(x.sensor, *x.scan);
+      for (const auto& x : all) pipe.addScan(x.sensor, *x.scan);
+    } else {
+      pipe.warmUpScans(all, pool);
+      for (std::size_t k = 0; k < all.size(); k += 37)  // several calls, segments across their ends
+        pipe.addScans({all.begin() + static_cast<std::ptrdiff_t>(k),
+                       all.begin() + static_cast<std::ptrdiff_t>(std::min(all.size(), k + 37))},
+                      pool);
+    }
+    pipe.flush();
+    for (const auto& c : pipe.counters()) {
+      std::snprintf(buf, sizeof buf, "scans %lld detections %lld dropped %lld last %lld: ",
+                    static_cast<long long>(c.scans), static_cast<long long>(c.detections),
+                    static_cast<long long>(c.dropped), static_cast<long long>(c.last_stamp_ns));
+      log += buf + c.last_error + "\n";
+    }
+    log += pipe.skips().summary() + "\n";
+    return log;
+  };
+  const std::string one = run(1);
+  // The bad scans did what they should: sensor a lost 1 invalid scan and the
+  // first one of each geometry change; people were tracked.
+  EXPECT_NE(one.find("invalid scan"), std::string::npos) << one.substr(one.size() - 600);
+  EXPECT_NE(one.find("background restarted"), std::string::npos) << one.substr(one.size() - 600);
+  EXPECT_NE(one.find(" 3 "), std::string::npos);
+  EXPECT_GT(std::count(one.begin(), one.end(), '\n'), 200);
+  for (int threads : {2, 3}) {
+    const std::string other = run(threads);
+    EXPECT_EQ(other.size(), one.size()) << threads << " threads";
+    EXPECT_TRUE(other == one) << threads << " threads: the first difference at byte "
+                              << std::mismatch(one.begin(), one.end(), other.begin(), other.end()).first - one.begin();
+  }
+}
+
+TEST(PipelineTest, TwoSensorsThreeWalkersGiveThreeTracks) {
+  TwoSensorScene scene = twoSensorScene();
+  const std::vector<Walker>& walkers = scene.walkers;
+  const site::Site& site = scene.site;
+  const std::vector<sensors::Scan>& scans = scene.scans;
   OfflineOptions o;
   o.quiet = true;
   o.progress = false;
