@@ -281,18 +281,17 @@ void TrackerPipeline::warmUpMerge(int sensor, const sensors::Scan& scan, WarmUpS
     if (!d.off_reference) clutter_.addDetection(T * d.position_m);  // a person off the empty site is no clutter
 }
 
-void TrackerPipeline::warmUpScans(const std::vector<SensorScan>& scans, TaskPool& pool) {
-  // Each sensor's scans go through its own detector in order, sensors side
-  // by side. What couples them is the evidence grid, which the extraction
+void TrackerPipeline::bySegments(const std::vector<SensorScan>& scans, TaskPool& pool,
+                                 const std::function<bool(std::size_t)>& extract,
+                                 const std::function<void(std::size_t)>& merge) {
+  // What couples the sensors is the evidence grid, which the extraction
   // reads: it changes only at a scan whose insertion is due (wouldInsert),
   // so the scans up to and including the next such scan form a segment that
-  // reads one grid; the segment's grid and clutter steps then run in scan
-  // order. The same state as warmUp() scan by scan, for any pool.
+  // reads one grid. A segment's scans are extracted on the pool, each
+  // sensor's in order (a sensor's stop at its first extract() saying
+  // false), then merged in scan order.
   const std::size_t n = scans.size();
   const std::size_t sensors = site_.sensors.size();
-  std::vector<detection::SensorDetections> dets(n);
-  std::vector<WarmUpStep> steps(n, WarmUpStep::kNothing);
-  std::vector<std::exception_ptr> errors(n);
   std::vector<std::vector<std::size_t>> groups(sensors + 1);  // by sensor; the last: not a site sensor
   std::vector<std::size_t> used;
   std::size_t i = 0;
@@ -310,23 +309,35 @@ void TrackerPipeline::warmUpScans(const std::vector<SensorScan>& scans, TaskPool
       groups[g].push_back(k);
     }
     pool.run(used.size(), [&](std::size_t u) {
-      for (std::size_t k : groups[used[u]]) {
-        try {
-          steps[k] = warmUpExtract(scans[k].sensor, *scans[k].scan, dets[k]);
-        } catch (...) {
-          errors[k] = std::current_exception();
-          return;  // as one by one: nothing of this sensor after its error
-        }
-      }
+      for (std::size_t k : groups[used[u]])
+        if (!extract(k)) return;
     });
     for (std::size_t g : used) groups[g].clear();
-    for (std::size_t k = i; k < end; ++k) {
-      if (errors[k]) std::rethrow_exception(errors[k]);
-      warmUpMerge(scans[k].sensor, *scans[k].scan, steps[k], dets[k]);
-      dets[k] = {};
-    }
+    for (std::size_t k = i; k < end; ++k) merge(k);
     i = end;
   }
+}
+
+void TrackerPipeline::warmUpScans(const std::vector<SensorScan>& scans, TaskPool& pool) {
+  std::vector<detection::SensorDetections> dets(scans.size());
+  std::vector<WarmUpStep> steps(scans.size(), WarmUpStep::kNothing);
+  std::vector<std::exception_ptr> errors(scans.size());
+  bySegments(
+      scans, pool,
+      [&](std::size_t k) {
+        try {
+          steps[k] = warmUpExtract(scans[k].sensor, *scans[k].scan, dets[k]);
+          return true;
+        } catch (...) {
+          errors[k] = std::current_exception();
+          return false;  // as one by one: nothing of this sensor after its error
+        }
+      },
+      [&](std::size_t k) {
+        if (errors[k]) std::rethrow_exception(errors[k]);
+        warmUpMerge(scans[k].sensor, *scans[k].scan, steps[k], dets[k]);
+        dets[k] = {};
+      });
 }
 
 /// One scan's extraction done ahead (addScans): what addScan reads of the
@@ -381,44 +392,20 @@ void TrackerPipeline::addScans(const std::vector<SensorScan>& scans, TaskPool& p
     for (const SensorScan& x : scans) addScan(x.sensor, *x.scan);
     return;
   }
-  // As warmUpScans: segments that read one evidence grid, each sensor's
-  // extraction of a segment in order on the pool, then addScan's other
-  // steps in scan order with what was extracted.
-  const std::size_t n = scans.size();
-  const std::size_t sensors = site_.sensors.size();
-  std::vector<Extracted> ex(n);
-  std::vector<std::vector<std::size_t>> groups(sensors + 1);
-  std::vector<std::size_t> used;
-  std::size_t i = 0;
-  while (i < n) {
-    std::size_t end = i;
-    while (end < n) {
-      const SensorScan& x = scans[end++];
-      if (evidence_ && evidence_->wouldInsert(x.sensor, *x.scan)) break;
-    }
-    used.clear();
-    for (std::size_t k = i; k < end; ++k) {
-      const int s = scans[k].sensor;
-      const std::size_t g = s >= 0 && static_cast<std::size_t>(s) < sensors ? static_cast<std::size_t>(s) : sensors;
-      if (groups[g].empty()) used.push_back(g);
-      groups[g].push_back(k);
-    }
-    pool.run(used.size(), [&](std::size_t u) {
-      if (used[u] == sensors) return;  // not a site sensor: addScan skips it
-      try {
-        for (std::size_t k : groups[used[u]])
-          if (!extractAhead(scans[k].sensor, *scans[k].scan, ex[k])) return;
-      } catch (...) {
-        // addScan meets the same error at that scan, in order.
-      }
-    });
-    for (std::size_t g : used) groups[g].clear();
-    for (std::size_t k = i; k < end; ++k) {
-      addScan(scans[k].sensor, *scans[k].scan, ex[k].done ? &ex[k] : nullptr);
-      ex[k] = {};
-    }
-    i = end;
-  }
+  std::vector<Extracted> ex(scans.size());
+  bySegments(
+      scans, pool,
+      [&](std::size_t k) {
+        try {
+          return extractAhead(scans[k].sensor, *scans[k].scan, ex[k]);
+        } catch (...) {
+          return false;  // addScan meets the same error at that scan, in order
+        }
+      },
+      [&](std::size_t k) {
+        addScan(scans[k].sensor, *scans[k].scan, ex[k].done ? &ex[k] : nullptr);
+        ex[k] = {};
+      });
 }
 
 void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan) { addScan(sensor, scan, nullptr); }

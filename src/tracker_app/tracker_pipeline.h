@@ -165,6 +165,10 @@ class TrackerPipeline {
   /// A fresh detector (no background) for sensor `sensor` with the pipeline's options.
   std::unique_ptr<detection::DetectionPipeline> newDetector(int sensor) const;
   void runReleased(std::vector<Item>&& items);
+  /// The segments of warmUpScans/addScans: extract(k) on the pool, each
+  /// sensor's scans in order until one says false, merge(k) in scan order.
+  void bySegments(const std::vector<SensorScan>& scans, TaskPool& pool, const std::function<bool(std::size_t)>& extract,
+                  const std::function<void(std::size_t)>& merge);
   struct Extracted;
   /// The extraction half of addScan (this sensor's detector only); false:
   /// process() threw InputError (x says so: addScan restarts the detector,
