@@ -84,6 +84,13 @@ struct LandscapeOptions {
   double slide_ratio = 0.2;
   double profile_step_m = 0.2;  ///< ... at this step ...
   double profile_max_m = 25.0;  ///< ... up to this far either way [m]
+  /// The hypotheses the people favour most and those the walls favour
+  /// most (this many each) are hill-climbed on the walls' score before they
+  /// are judged, from this step, halved this many times.
+  int refine_hypotheses = 6;
+  double refine_step_m = 0.1;
+  double refine_step_deg = 1.0;
+  int refine_levels = 4;
   double distinct_m = 0.5;      ///< hypotheses this close (and distinct_deg) are one
   double distinct_deg = 8.0;
   int max_switches = 4;         ///< re-placements of sensors the people moved

@@ -64,7 +64,8 @@ PeopleEvidence JointScorer::pairPeople(int m, const Pose2& T_site_m, int j, cons
 }
 
 JointScorer::Eval JointScorer::evaluate(const std::vector<bool>& moving, const Pose2& G,
-                                        const std::vector<Pose2>& T_site, const std::vector<bool>& placed) const {
+                                        const std::vector<Pose2>& T_site, const std::vector<bool>& placed,
+                                        bool with_people) const {
   Eval e;
   for (std::size_t i = 0; i < models_.size(); ++i) {
     if (!moving[i] || !placed[i]) continue;
@@ -78,7 +79,7 @@ JointScorer::Eval JointScorer::evaluate(const std::vector<bool>& moving, const P
         e.walls.matched += c.matched;
         e.walls.conflicts += c.conflicts;
       }
-      if (o_.use_people) e.people += pairPeople(static_cast<int>(m), T_site[m], static_cast<int>(i), Ti);
+      if (with_people && o_.use_people) e.people += pairPeople(static_cast<int>(m), T_site[m], static_cast<int>(i), Ti);
     }
   }
   return e;
@@ -108,38 +109,123 @@ SensorLandscape assessLandscape(const JointScorer& scorer, const std::vector<boo
     h.people = e.people;
     return h;
   };
-  auto known = [&](const Pose2& T) {
+  auto known = [&](const Pose2& T, double within_m) {
     for (const auto& h : out.hypotheses) {
-      if (same(h.T_site_sensor, T, lo)) return true;
+      if (std::hypot(h.T_site_sensor.x - T.x, h.T_site_sensor.y - T.y) < within_m &&
+          std::abs(geometry::wrapAngle(h.T_site_sensor.yaw - T.yaw)) < geometry::degToRad(lo.distinct_deg))
+        return true;
     }
     return false;
   };
+  // The direction the walls leave weak (a corridor's axis), sensor frame.
+  Eigen::Vector2d u_sensor;
+  double ratio = 1.0;
+  wallsWeakDirection(scorer.model(j).env, &u_sensor, &ratio);
+  const bool slides = ratio < lo.slide_ratio;
+  // A hypothesis is a pose some pairwise estimate or symmetry implies, not
+  // one fitted to all the placed sensors: a degree off at 10 m puts many
+  // points in another sensor's free space, and the true pose would look like
+  // a misfit. The ones the people favour most and those the walls favour
+  // most are first hill-climbed on the walls' score (matched surface minus
+  // conflicts) against every placed sensor; where the sensor is ([0]) is
+  // already refined jointly.
+  auto wallsScore = [&](const Pose2& T) {
+    const JointScorer::Eval e = scorer.evaluate(moving, T * here_inv, T_site, placed, false);
+    return e.walls.matched - static_cast<double>(e.walls.conflicts);
+  };
+  auto climb = [&](Pose2 T) {
+    // Along a corridor's axis more overlap scores more, which says nothing
+    // of where the sensor is: there the climb moves across the axis only
+    // (the people and the profile decide along it).
+    const Eigen::Vector2d u = T.rotation() * u_sensor;
+    const Eigen::Vector2d a = slides ? Eigen::Vector2d(-u.y(), u.x()) : Eigen::Vector2d(1, 0);
+    const Eigen::Vector2d b = slides ? Eigen::Vector2d(0, 0) : Eigen::Vector2d(0, 1);
+    double step_xy = lo.refine_step_m, step_yaw = geometry::degToRad(lo.refine_step_deg);
+    double best_s = wallsScore(T);
+    for (int level = 0; level < lo.refine_levels; ++level) {
+      for (int it = 0; it < 20; ++it) {
+        Pose2 best_T = T;
+        const Pose2 moves[6] = {{step_xy * a.x(), step_xy * a.y(), 0},  {-step_xy * a.x(), -step_xy * a.y(), 0},
+                                {step_xy * b.x(), step_xy * b.y(), 0},  {-step_xy * b.x(), -step_xy * b.y(), 0},
+                                {0, 0, step_yaw},                      {0, 0, -step_yaw}};
+        for (const auto& m : moves) {
+          if (m.x == 0 && m.y == 0 && m.yaw == 0) continue;
+          const Pose2 c(T.x + m.x, T.y + m.y, T.yaw + m.yaw);
+          const double sc = wallsScore(c);
+          if (sc > best_s + 1e-9) {
+            best_s = sc;
+            best_T = c;
+          }
+        }
+        if (best_T.x == T.x && best_T.y == T.y && best_T.yaw == T.yaw) break;
+        T = best_T;
+      }
+      step_xy *= 0.5;
+      step_yaw *= 0.5;
+    }
+    return T;
+  };
+  auto net = [&](const PoseHypothesis& h) {
+    return h.people.agree - lo.people_miss_weight * (h.people.expected - h.people.agree);
+  };
+  // Refines the most promising of hypotheses [first, end).
+  auto refine = [&](std::size_t first) {
+    if (lo.refine_hypotheses <= 0 || first >= out.hypotheses.size()) return;
+    std::vector<std::size_t> idx;
+    for (std::size_t k = first; k < out.hypotheses.size(); ++k) idx.push_back(k);
+    std::set<std::size_t> chosen;
+    auto take = [&](auto better) {
+      std::vector<std::size_t> order = idx;
+      std::stable_sort(order.begin(), order.end(), better);
+      for (std::size_t k = 0; k < order.size() && static_cast<int>(k) < lo.refine_hypotheses; ++k) chosen.insert(order[k]);
+    };
+    take([&](std::size_t a, std::size_t b) { return net(out.hypotheses[a]) > net(out.hypotheses[b]); });
+    take([&](std::size_t a, std::size_t b) {
+      const auto &ha = out.hypotheses[a], &hb = out.hypotheses[b];
+      return ha.matched_points - ha.conflicts > hb.matched_points - hb.conflicts;
+    });
+    for (std::size_t k : chosen) out.hypotheses[k] = score(climb(out.hypotheses[k].T_site_sensor));
+    // Two that climbed to the same pose are one.
+    std::vector<PoseHypothesis> kept(out.hypotheses.begin(), out.hypotheses.begin() + static_cast<long>(first));
+    for (std::size_t k = first; k < out.hypotheses.size(); ++k) {
+      bool dup = false;
+      for (const auto& h : kept) dup = dup || same(h.T_site_sensor, out.hypotheses[k].T_site_sensor, lo);
+      if (!dup) kept.push_back(out.hypotheses[k]);
+    }
+    out.hypotheses.swap(kept);
+  };
   out.hypotheses.push_back(score(here));
   for (const auto& c : candidates) {
-    if (!known(c)) out.hypotheses.push_back(score(c));
+    if (!known(c, lo.distinct_m)) out.hypotheses.push_back(score(c));
   }
+  refine(1);
   // Which hypotheses fit the walls: enough matched surface, and about as
   // few contradictions as the most consistent one.
+  // A hypothesis is supported by enough matched surface or by enough people
+  // seen together (a sensor that shares no wall with the others may share
+  // the people walking between them); it fits the walls when it is
+  // supported and they contradict it about as little as the least
+  // contradicted supported one.
   auto classify = [&] {
     double max_matched = 0.0;
     for (const auto& h : out.hypotheses) max_matched = std::max(max_matched, h.matched_points);
     const double min_matched = std::max(lo.min_matched_points, lo.min_matched_share * max_matched);
+    auto supported = [&](const PoseHypothesis& h) {
+      return h.matched_points >= min_matched || (o.use_people && h.people.agree >= lo.min_people_agree);
+    };
     int fewest = std::numeric_limits<int>::max();
     for (const auto& h : out.hypotheses) {
-      if (h.matched_points >= min_matched) fewest = std::min(fewest, h.conflicts);
+      if (supported(h)) fewest = std::min(fewest, h.conflicts);
     }
     for (auto& h : out.hypotheses) {
-      h.fits_walls = h.matched_points >= min_matched && h.conflicts <= fewest + lo.margin_conflicts;
+      h.fits_walls = supported(h) && h.conflicts <= fewest + lo.margin_conflicts;
     }
   };
   classify();
   // Profile along the direction the walls leave weak (a corridor's axis)
   // through where the sensor is and through each other pose the walls fit:
   // over a flat valley, copies slid along it fit as well.
-  Eigen::Vector2d u_sensor;
-  double ratio = 1.0;
-  wallsWeakDirection(scorer.model(j).env, &u_sensor, &ratio);
-  if (ratio < lo.slide_ratio && lo.profile_step_m > 0) {
+  if (slides && lo.profile_step_m > 0) {
     std::vector<Pose2> through;
     for (const auto& h : out.hypotheses) {
       if (h.fits_walls) through.push_back(h.T_site_sensor);
@@ -150,15 +236,17 @@ SensorLandscape assessLandscape(const JointScorer& scorer, const std::vector<boo
       hi_u = std::max(hi_u, p.dot(u_sensor));
     }
     const double reach = std::min(lo.profile_max_m, hi_u - lo_u);
+    const std::size_t profiled = out.hypotheses.size();
     for (const auto& T0 : through) {
       const Eigen::Vector2d u = T0.rotation() * u_sensor;
       for (double s = lo.profile_step_m; s <= reach; s += lo.profile_step_m) {
         for (double sign : {-1.0, 1.0}) {
           const Pose2 T(T0.x + sign * s * u.x(), T0.y + sign * s * u.y(), T0.yaw);
-          if (!known(T)) out.hypotheses.push_back(score(T));
+          if (!known(T, 0.5 * lo.profile_step_m)) out.hypotheses.push_back(score(T));
         }
       }
     }
+    refine(profiled);
     classify();
   }
   // People: each agreeing sample counts for a hypothesis, each person put
@@ -166,9 +254,6 @@ SensorLandscape assessLandscape(const JointScorer& scorer, const std::vector<boo
   // missed now and then, behind each other or far away). A hypothesis is
   // ruled out when the best one's net count beats it by min_people_agree and
   // that one agrees in at least as many samples.
-  auto net = [&](const PoseHypothesis& h) {
-    return h.people.agree - lo.people_miss_weight * (h.people.expected - h.people.agree);
-  };
   int best = -1;
   for (std::size_t k = 0; k < out.hypotheses.size(); ++k) {
     if (!out.hypotheses[k].fits_walls) continue;

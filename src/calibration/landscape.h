@@ -29,7 +29,7 @@ class JointScorer {
   /// The terms between the `moving` sensors, moved by G (T' = G * T), and the
   /// placed sensors that do not move.
   Eval evaluate(const std::vector<bool>& moving, const geometry::Pose2& G, const std::vector<geometry::Pose2>& T_site,
-                const std::vector<bool>& placed) const;
+                const std::vector<bool>& placed, bool with_people = true) const;
   const SensorModel& model(int j) const { return *models_[static_cast<std::size_t>(j)]; }
 
  private:

@@ -251,7 +251,8 @@ void evidenceOneWay(const PeopleSamples& a, const StaticEnvironment& env_b, cons
     const Eigen::Vector2d q = T_b_a * a.position_m[k];
     const double d = q.norm();
     if (d < 0.3 || d > range) continue;
-    const double r = env_b.staticRangeAt(std::atan2(q.y(), q.x()));
+    // Open floor up to its wall, or out to its range where it sees nothing.
+    const double r = env_b.freeRangeAt(std::atan2(q.y(), q.x()));
     if (!std::isfinite(r) || d > r - o.evidence_free_margin_m) continue;
     ++ev.expected;
     const Eigen::Vector2d v = T_b_a.rotation() * a.velocity_mps[k];

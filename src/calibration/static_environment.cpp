@@ -44,6 +44,15 @@ double StaticEnvironment::staticRangeAt(double bearing_rad) const {
   return static_range_m[static_cast<std::size_t>(b)];
 }
 
+double StaticEnvironment::freeRangeAt(double bearing_rad) const {
+  const int b = beamAt(bearing_rad);
+  if (b < 0) return std::numeric_limits<double>::quiet_NaN();
+  const double r = static_range_m[static_cast<std::size_t>(b)];
+  if (std::isfinite(r)) return r;
+  if (static_cast<std::size_t>(b) < open_beam.size() && open_beam[static_cast<std::size_t>(b)]) return open_range_m;
+  return r;
+}
+
 StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans,
                                          const StaticEnvironmentOptions& o) {
   if (scans.empty()) throw InputError("static environment: no scans");
@@ -54,11 +63,17 @@ StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans
   env.angle_increment_rad = first.angle_increment_rad;
   const std::size_t n = first.size();
   std::vector<std::vector<float>> per_beam(n);
+  std::vector<int> nothing(n, 0);  // no return, or one beyond max_range_m
   for (const auto& s : scans) {
     if (!sameLayout(s, first)) continue;
     ++env.scans_used;
     for (std::size_t i = 0; i < n; ++i) {
-      if (s.isReturn(i) && s.ranges_m[i] <= o.max_range_m) per_beam[i].push_back(s.ranges_m[i]);
+      const sensors::BeamClass c = s.beamClass(i);
+      if (c == sensors::BeamClass::kReturn && s.ranges_m[i] <= o.max_range_m) {
+        per_beam[i].push_back(s.ranges_m[i]);
+      } else if (c != sensors::BeamClass::kInvalid) {
+        ++nothing[i];
+      }
     }
   }
   if (env.scans_used == 0 || n == 0) throw InputError("static environment of '" + first.sensor + "': no usable scan");
@@ -82,6 +97,11 @@ StaticEnvironment buildStaticEnvironment(const std::vector<sensors::Scan>& scans
     }
     if (cnt < o.min_stable_fraction * r.size()) continue;
     env.static_range_m[i] = static_cast<float>(sum / cnt);
+  }
+  env.open_range_m = first.range_max_m > 0 ? std::min<double>(first.range_max_m, o.max_range_m) : o.max_range_m;
+  env.open_beam.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    env.open_beam[i] = std::isnan(env.static_range_m[i]) && nothing[i] >= o.min_return_fraction * env.scans_used;
   }
   completeStaticEnvironment(env, o);
   return env;

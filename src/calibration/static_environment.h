@@ -48,10 +48,18 @@ struct StaticEnvironment {
   /// Surface segments between neighbouring static beams, sensor frame [m].
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments;
   int scans_used = 0;
+  /// Beams that return nothing in most scans (or only beyond max_range_m):
+  /// open space out to open_range_m (the sensor's range, at most
+  /// max_range_m). Empty when unknown (a background loaded from a file).
+  std::vector<uint8_t> open_beam;
+  double open_range_m = 0.0;
 
   /// Static range of the beam nearest `bearing_rad` (sensor frame); NaN when
   /// outside the field of view or the beam has no static range.
   double staticRangeAt(double bearing_rad) const;
+  /// How far the beam nearest the bearing is known to be free: its static
+  /// range, open_range_m on an open beam, else NaN.
+  double freeRangeAt(double bearing_rad) const;
   /// Beam index nearest the bearing, -1 when outside the field of view.
   int beamAt(double bearing_rad) const;
   std::size_t beams() const { return static_range_m.size(); }
@@ -72,7 +80,11 @@ struct MovingPointOptions {
   double foreground_margin_m = 0.2;
   /// Consecutive foreground points farther apart than this split a cluster [m].
   double cluster_gap_m = 0.15;
-  int min_cluster_points = 3;
+  /// Returns a leg cluster needs. Two: a 0.5 deg scanner gives a leg two
+  /// beams beyond ~7 m (with three, people vanish there and two sensors far
+  /// apart never see the same person), and a leg that flickers between one
+  /// and two returns at mid range moves the person's centroid.
+  int min_cluster_points = 2;
   double min_cluster_width_m = 0.03;
   double max_cluster_width_m = 0.9;
   /// Clusters (legs) with centroids closer than this are one person [m].

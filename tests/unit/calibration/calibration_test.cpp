@@ -1,6 +1,7 @@
 #include <cmath>
 #include <memory>
 #include <iostream>
+#include <limits>
 #include <random>
 
 #include <ceres/cost_function.h>
@@ -159,6 +160,41 @@ TEST(StaticEnvironment, BeamAtHandlesNegativeIncrement) {
   EXPECT_EQ(pos.beamAt(degToRad(-135.0)), 0);
   EXPECT_EQ(pos.beamAt(degToRad(90.0)), 450);
   EXPECT_EQ(pos.beamAt(degToRad(-170.0)), -1);
+}
+
+// A beam that returns nothing in most scans is open floor out to the
+// sensor's range (people there must be seen); one that returns something
+// unstable is unknown; a wall is free up to the wall.
+TEST(StaticEnvironment, OpenBeamsAreFreeOutToTheSensorsRange) {
+  std::vector<sensors::Scan> scans;
+  for (int k = 0; k < 20; ++k) {
+    sensors::Scan s;
+    s.sensor = "s";
+    s.stamp_ns = k * 100'000'000LL;
+    s.angle_min_rad = 0.0f;
+    s.angle_increment_rad = static_cast<float>(degToRad(1.0));
+    s.range_min_m = 0.1f;
+    s.range_max_m = 12.0f;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    // beam 0: a wall at 3 m; 1: nothing (NaN); 2: nothing (beyond range_max);
+    // 3: nothing in 3 of 20 scans, else a wall at 5 m; 4: jumping returns;
+    // 5: an invalid (negative) value, never open.
+    s.ranges_m = {3.0f, nan, 30.0f, k < 3 ? nan : 5.0f, k % 3 == 0 ? 2.0f : (k % 3 == 1 ? 4.5f : 7.0f), -1.0f};
+    scans.push_back(s);
+  }
+  const StaticEnvironment env = buildStaticEnvironment(scans);
+  ASSERT_EQ(env.open_beam.size(), 6u);
+  EXPECT_NEAR(env.freeRangeAt(degToRad(0.0)), 3.0, 1e-4);
+  EXPECT_DOUBLE_EQ(env.freeRangeAt(degToRad(1.0)), 12.0);
+  EXPECT_DOUBLE_EQ(env.freeRangeAt(degToRad(2.0)), 12.0);
+  EXPECT_NEAR(env.freeRangeAt(degToRad(3.0)), 5.0, 1e-4);
+  EXPECT_TRUE(std::isnan(env.freeRangeAt(degToRad(4.0))));
+  EXPECT_TRUE(std::isnan(env.freeRangeAt(degToRad(5.0))));
+  EXPECT_TRUE(std::isnan(env.freeRangeAt(degToRad(40.0))));  // outside the field of view
+  // Without the open-beam record (a background loaded from a file): unknown.
+  StaticEnvironment loaded = env;
+  loaded.open_beam.clear();
+  EXPECT_TRUE(std::isnan(loaded.freeRangeAt(degToRad(1.0))));
 }
 
 SensorModel modelFrom(const testsite::World& w, const testsite::SimSensor& s, double duration_s, uint32_t seed,

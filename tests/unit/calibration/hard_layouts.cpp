@@ -228,6 +228,25 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
                   geometry::radToDeg(geometry::wrapAngle(e.T_i_j_people.yaw - t.yaw)), e.in_tree,
                   std::hypot(e.T_i_j.x - t.x, e.T_i_j.y - t.y), geometry::radToDeg(geometry::wrapAngle(e.T_i_j.yaw - t.yaw)));
     }
+    {
+      // Every free sensor at its true pose (relative to the pinned one) against the pinned one.
+      std::vector<bool> mv(truth.size(), true);
+      mv[0] = false;
+      const auto& T = out.result.T_site_sensor;
+      const Pose2 G = T[0] * truth[0].inverse() * truth[1] * T[1].inverse();
+      std::vector<Pose2> Tt = T;
+      for (std::size_t i = 1; i < truth.size(); ++i) Tt[i] = T[0] * truth[0].inverse() * truth[i];
+      const auto ec = js.evaluate(mv, Pose2(), T, placed);
+      const auto et = js.evaluate(mv, Pose2(), Tt, placed);
+      std::printf("  %s (pinned) fov %.0f range %.0f true (%.2f %.2f %.1f) points %zu samples %zu detect %.1f m\n",
+                  sc.sensors[0].name.c_str(), sc.sensors[0].fov_deg, sc.sensors[0].range_max_m, truth[0].x, truth[0].y,
+                  geometry::radToDeg(truth[0].yaw), models[0]->env.points.size(), models[0]->samples.size(),
+                  models[0]->samples.detect_range_m);
+      std::printf("  group chosen walls %.0f/%d people %d/%d shared %d | group at truth walls %.0f/%d people %d/%d shared %d (G %.2f %.2f %.1f)\n",
+                  ec.walls.matched, ec.walls.conflicts, ec.people.agree, ec.people.expected, ec.people.shared_people,
+                  et.walls.matched, et.walls.conflicts, et.people.agree, et.people.expected, et.people.shared_people,
+                  G.x, G.y, geometry::radToDeg(G.yaw));
+    }
     for (std::size_t i = 1; i < truth.size(); ++i) {
       const auto& q = out.result.quality[i];
       const auto& T = out.result.T_site_sensor;

@@ -177,6 +177,43 @@ TEST(HardLayouts, WithoutPeopleTheCorridorIsAmbiguousNotOk) {
   EXPECT_NE(q.warning.find("turned 180 deg"), std::string::npos) << q.warning;
 }
 
+// The two free sensors placed consistently with each other but turned
+// 180 degrees and 18 m along the corridor relative to the pinned one (at
+// b223e39: both `ambiguous`, 0.47 and 17.6 m off): the true group pose had
+// 60 free-space conflicts as the pairwise people estimate gave it (1 degree
+// off) and none once refined, so the people are now asked, and they place
+// both.
+TEST(HardLayouts, PeopleMoveATurnedGroupOfSensorsToItsEndOfTheCorridor) {
+  const LayoutOutcome o = runHardLayout("corridor_22", 2, Walks::kBetween);
+  print(o);
+  ASSERT_EQ(o.sensors.size(), 2u);
+  for (const auto& so : o.sensors) {
+    EXPECT_TRUE(so.well_constrained) << so.sensor;
+    EXPECT_LE(so.error_m, 0.01) << so.sensor;
+    EXPECT_LE(so.error_deg, 0.1) << so.sensor;
+  }
+  EXPECT_GE(o.result.quality[2].people.shared_people, 3);
+}
+
+// lidar_c sees none of the pinned sensor's walls, 19.6 m away (at b223e39:
+// placed on the pinned sensor's wall, turned 180 degrees, `ambiguous`):
+// the people seen by both are a hypothesis of its own, supported without
+// any shared wall, and place it.
+TEST(HardLayouts, ASensorSharingNoWallIsPlacedByThePeople) {
+  const LayoutOutcome o = runHardLayout("little_shared", 1, Walks::kBetween);
+  print(o);
+  ASSERT_EQ(o.sensors.size(), 2u);
+  const SensorOutcome& c = o.sensors[1];
+  EXPECT_LE(c.error_m, 0.06);
+  EXPECT_LE(c.error_deg, 0.3);
+  if (c.well_constrained) {
+    EXPECT_LE(c.error_m, 0.03);
+  }
+  const SensorQuality& q = o.result.quality[2];
+  EXPECT_FALSE(q.ambiguous);
+  EXPECT_GE(q.people.agree, 100);
+}
+
 // The heavier sweep for scripts/calibration_scores.sh (disabled in ctest).
 TEST(HardLayouts, DISABLED_SweepFromEnvironment) {
   const char* l = std::getenv("CALIB_HARD_LAYOUTS");
