@@ -102,6 +102,19 @@ class ParticleFilter final : public TrackFilter {
     refresh();
   }
 
+  void addPositionNoise(const Eigen::Matrix2d& Q) override {
+    Eigen::LLT<Eigen::Matrix2d> llt(Q);
+    if (llt.info() != Eigen::Success) return;
+    const Eigen::Matrix2d L = llt.matrixL();
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (auto& p : set_.m_particles) {
+      const Eigen::Vector2d e = L * Eigen::Vector2d(n01(rng_), n01(rng_));
+      p.d.x += e(0);
+      p.d.y += e(1);
+    }
+    refresh();
+  }
+
   void clampSpeed(double max_mps) override {
     for (auto& p : set_.m_particles) {
       const double s = std::hypot(p.d.vx, p.d.vy);

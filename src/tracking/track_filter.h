@@ -29,6 +29,9 @@ class TrackFilter {
   virtual void scaleVelocity(double factor) = 0;
   /// Caps the speed at max_mps.
   virtual void clampSpeed(double max_mps) = 0;
+  /// Adds Q [m^2] to the position's uncertainty (the frame the measurements
+  /// are placed in moved by an uncertain amount: a sensor on a platform).
+  virtual void addPositionNoise(const Eigen::Matrix2d& Q) = 0;
   virtual std::unique_ptr<TrackFilter> clone() const = 0;
 
   /// Innovation covariance S = H P H' + R for a measurement of covariance R.
@@ -59,6 +62,7 @@ class CvKalman final : public TrackFilter {
   Matrix4d covariance() const override { return P_; }
   void scaleVelocity(double factor) override;
   void clampSpeed(double max_mps) override;
+  void addPositionNoise(const Eigen::Matrix2d& Q) override { P_.topLeftCorner<2, 2>() += Q; }
   std::unique_ptr<TrackFilter> clone() const override { return std::make_unique<CvKalman>(*this); }
 
  private:

@@ -288,8 +288,17 @@ struct Tracker::Impl {
 
     // 1. Predict (coasting tracks slow down: a person who vanished more
     //    likely stopped than kept walking through walls).
+    const bool frame_moved = !batch.platform_motion_cov.isZero(0.0);
     for (Track& t : tracks) {
       t.filter->predict(dt);
+      if (frame_moved) {
+        // The platform's uncertain motion moves every track's position in
+        // the frame the measurements are placed in.
+        const Eigen::Vector2d d = t.filter->mean().head<2>() - batch.platform_xy;
+        Eigen::Matrix<double, 2, 3> J;
+        J << 1.0, 0.0, -d.y(), 0.0, 1.0, d.x();
+        t.filter->addPositionNoise(J * batch.platform_motion_cov * J.transpose());
+      }
       if (opt.motion.coast_velocity_tau_s > 0.0 && dt > 0.0 && seconds(t_ns - t.last_seen_ns) > L.coast_after_s)
         t.filter->scaleVelocity(std::exp(-dt / opt.motion.coast_velocity_tau_s));
     }

@@ -48,6 +48,14 @@ struct MeasurementBatch {
   /// did not count as missed (asked of the VisibilityOracle).
   std::vector<int> sensors;
   std::vector<Measurement> measurements;
+  /// Sensors on a moving platform: the covariance of (x, y, yaw) of the
+  /// platform's motion since the previous batch (how unsure the ego-motion
+  /// is: a tight scan match adds little, a pose from the motion prior alone
+  /// much) and the platform's site position. Each track's predicted
+  /// position gets J C J' (J = [I, perp(p - platform_xy)]): the frame the
+  /// measurements are placed in moved by that much. Zero: a still frame.
+  Eigen::Matrix3d platform_motion_cov = Eigen::Matrix3d::Zero();
+  Eigen::Vector2d platform_xy{0, 0};
 };
 
 /// Life-cycle states (the values of laflector_lcm::track_t's STATE_*).

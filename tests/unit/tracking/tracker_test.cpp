@@ -419,3 +419,40 @@ TEST(TrackerTest, ABirthInSpaceNeverSeenFreeNeedsMotionToBeConfirmed) {
 
 }  // namespace
 }  // namespace laflector::tracking
+
+namespace laflector::tracking {
+namespace {
+
+TEST(TrackerTest, PlatformMotionUncertaintyWidensThePrediction) {
+  // Two trackers fed the same person 2 m ahead of a platform at the origin;
+  // in one, the platform's motion since the last scan is unsure by 0.1 m
+  // and 3 deg (a pose from the motion prior alone): the prediction gets
+  // J C J' on top, J = [I, perp(p - platform)].
+  TrackerOptions opt;
+  Tracker still(opt), moving(opt);
+  for (int k = 0; k < 10; ++k) {
+    still.update(batch(k * 100 * kMs, {{2.0, 0.0}}));
+    moving.update(batch(k * 100 * kMs, {{2.0, 0.0}}));
+  }
+  MeasurementBatch a = batch(1000 * kMs, {}), b = batch(1000 * kMs, {});
+  const double yaw_sigma = 3.0 * 3.14159265358979 / 180.0;
+  b.platform_motion_cov = Eigen::Vector3d(0.01, 0.01, yaw_sigma * yaw_sigma).asDiagonal();
+  b.platform_xy = Eigen::Vector2d(0.0, 0.0);
+  still.update(a);
+  moving.update(b);
+  ASSERT_EQ(still.tracks().size(), 1u);
+  ASSERT_EQ(moving.tracks().size(), 1u);
+  const Matrix4d d = moving.tracks()[0].P - still.tracks()[0].P;
+  EXPECT_NEAR(d(0, 0), 0.01, 1e-6);                                      // along: translation only
+  EXPECT_NEAR(d(1, 1), 0.01 + 2.0 * 2.0 * yaw_sigma * yaw_sigma, 1e-6);  // across: + the turn at 2 m
+  EXPECT_NEAR(d(0, 1), 0.0, 1e-9);
+  EXPECT_NEAR(d(2, 2), 0.0, 1e-9);  // the velocity is the person's own
+  // A zero covariance (a still frame) changes nothing.
+  Tracker again(opt);
+  for (int k = 0; k < 10; ++k) again.update(batch(k * 100 * kMs, {{2.0, 0.0}}));
+  again.update(batch(1000 * kMs, {}));
+  EXPECT_EQ(again.tracks()[0].P, still.tracks()[0].P);
+}
+
+}  // namespace
+}  // namespace laflector::tracking
