@@ -234,12 +234,7 @@ void MapLocalizationProvider::addScan(int sensor, const sensors::Scan& scan, con
     trajectory_.emplace_back(scan.stamp_ns, pose);
     if (trajectory_.size() > 64) trajectory_.erase(trajectory_.begin(), trajectory_.begin() + 32);
   }
-  const int64_t sec = scan.stamp_ns >= 0 ? scan.stamp_ns / kNsPerS : (scan.stamp_ns - kNsPerS + 1) / kNsPerS;
-  if (seconds_.empty() || seconds_.back().second != sec) seconds_.push_back({sec, 0.0, 0, false});
-  QualitySecond& qs = seconds_.back();
-  qs.quality = (qs.quality * qs.scans + q) / (qs.scans + 1);
-  ++qs.scans;
-  qs.lost = lost_ || !found_;
+  addQualitySecond(seconds_, scan.stamp_ns, q, lost_ || !found_);
   cpu_ms_.push_back(threadCpuMs() - cpu0);
 }
 

@@ -35,14 +35,6 @@ struct MapLocalizationOptions {
   int max_points = 360;             ///< scan points used (evenly thinned)
 };
 
-/// One second's localization quality (mean over its scans).
-struct QualitySecond {
-  int64_t second = 0;     ///< floor(stamp / 1 s)
-  double quality = 0.0;   ///< mean quality [0, 1]
-  int scans = 0;
-  bool lost = false;      ///< lost at the end of the second
-};
-
 class MapLocalizationProvider : public PoseProvider {
  public:
   /// `motion`: where the prior comes from (odometry or scan matching); nullptr: constant velocity.
@@ -60,6 +52,7 @@ class MapLocalizationProvider : public PoseProvider {
   std::pair<geometry::Pose2, double> globalSearch(const std::vector<Eigen::Vector2d>& points) const;
 
   const std::vector<QualitySecond>& qualityPerSecond() const { return seconds_; }
+  const std::vector<QualitySecond>* qualitySeconds() const override { return &seconds_; }
   bool lost() const { return lost_; }
   int64_t globalSearches() const { return global_searches_; }
   int64_t lostEvents() const { return lost_events_; }

@@ -1,5 +1,6 @@
 #include "platform/platform_poses.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -102,6 +103,33 @@ std::optional<geometry::Pose2> PlatformPoser::place(int sensor, const sensors::S
   if (T.x == 0.0 && T.y == 0.0 && T.yaw == 0.0) return mount;
   return T * mount;
 }
+
+std::string EgoMotionWatch::add(const PlatformPose& p) {
+  const bool poor = p.status == PoseStatus::kPoor;
+  std::string say;
+  char t[64];
+  std::snprintf(t, sizeof t, "%.3f", nsToSeconds(p.stamp_ns));
+  if (poor) {
+    ++poor_scans_;
+    if (poor_) poor_ns_ += std::max<int64_t>(0, p.stamp_ns - last_ns_);
+  }
+  if (poor && !poor_) {
+    ++spells_;
+    since_ns_ = p.stamp_ns;
+    say = std::string("ego-motion poor since t=") + t +
+          ": no trusted scan match; the platform pose is the motion prior's guess (tracks are in the "
+          "platform's frame, their predictions widened by its unknown motion; nothing is learnt as static)";
+  } else if (!poor && poor_) {
+    char d[32];
+    std::snprintf(d, sizeof d, "%.1f", nsToSeconds(p.stamp_ns - since_ns_));
+    say = std::string("ego-motion measured again at t=") + t + " after " + d + " s poor";
+  }
+  poor_ = poor;
+  last_ns_ = p.stamp_ns;
+  return say;
+}
+
+double EgoMotionWatch::poorSeconds() const { return nsToSeconds(poor_ns_); }
 
 PlatformPosesCsv::PlatformPosesCsv(const std::string& path) : path_(path) {
   f_ = std::fopen(path.c_str(), "w");

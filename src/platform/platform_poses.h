@@ -68,6 +68,25 @@ class PlatformPoser {
   int64_t no_pose_ = 0, placed_ = 0;
 };
 
+/// Watches the ego-motion's state scan by scan: when it turns poor
+/// (PoseStatus::kPoor: no trusted scan match, the pose is the motion prior's
+/// guess) and when it is measured again, for stderr, STATUS_ and the summary.
+class EgoMotionWatch {
+ public:
+  /// The line to say now, "" when nothing changed: "ego-motion poor since
+  /// t=...: ..." on turning poor, "ego-motion measured again at t=... after
+  /// N s poor" on recovering.
+  std::string add(const PlatformPose& pose);
+  bool poor() const { return poor_; }
+  int64_t poorScans() const { return poor_scans_; }
+  int64_t poorSpells() const { return spells_; }
+  double poorSeconds() const;  ///< total time spent poor [s] (up to the last scan)
+
+ private:
+  bool poor_ = false;
+  int64_t since_ns_ = 0, last_ns_ = 0, poor_ns_ = 0, poor_scans_ = 0, spells_ = 0;
+};
+
 /// `t,x,y,yaw_rad`: the platform's site pose at each scan used (t on the
 /// scan stamp clock [s], %.6f; x, y [m] %.4f; yaw [rad] %.6f).
 class PlatformPosesCsv {

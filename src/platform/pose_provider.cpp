@@ -13,8 +13,18 @@ std::string poseStatusName(PoseStatus s) {
     case PoseStatus::kExtrapolated: return "extrapolated";
     case PoseStatus::kNoPose: return "no_pose";
     case PoseStatus::kLost: return "lost";
+    case PoseStatus::kPoor: return "poor";
   }
   return "no_pose";
+}
+
+void addQualitySecond(std::vector<QualitySecond>& seconds, int64_t stamp_ns, double q, bool lost) {
+  const int64_t sec = stamp_ns >= 0 ? stamp_ns / kNsPerS : (stamp_ns - kNsPerS + 1) / kNsPerS;
+  if (seconds.empty() || seconds.back().second != sec) seconds.push_back({sec, 0.0, 0, false});
+  QualitySecond& qs = seconds.back();
+  qs.quality = (qs.quality * qs.scans + q) / (qs.scans + 1);
+  ++qs.scans;
+  qs.lost = lost;
 }
 
 PlatformPose FixedPoseProvider::poseAt(int64_t stamp_ns) {

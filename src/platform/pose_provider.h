@@ -33,8 +33,14 @@ enum class PoseStatus {
   kExtrapolated,  ///< predicted a little past the newest input (live odometry lag)
   kNoPose,        ///< nothing to tell yet (before the first input, or input stopped)
   kLost,          ///< localization lost: the pose is not to be trusted
+  /// Ego-motion poor: no trusted scan match for a while, the pose follows
+  /// the motion prior alone (its covariance grows). Scans are still placed
+  /// (tracking goes on in what is then the platform's own frame, with the
+  /// platform's unknown motion in each track's prediction), but nothing may
+  /// learn "what stays put" from them and users are told.
+  kPoor,
 };
-/// "ok", "extrapolated", "no_pose", "lost".
+/// "ok", "extrapolated", "no_pose", "lost", "poor".
 std::string poseStatusName(PoseStatus s);
 
 struct PlatformPose {
@@ -45,8 +51,25 @@ struct PlatformPose {
   /// Localization quality in [0, 1] (1 = every return explained); -1 where
   /// the provider has no such figure (odometry).
   double quality = -1.0;
-  bool usable() const { return status == PoseStatus::kOk || status == PoseStatus::kExtrapolated; }
+  /// Covariance of (x, y, yaw) of the platform's motion from the previous
+  /// scan to this one (platform frame): how unsure the ego-motion of this
+  /// step is; zero = known (odometry interpolation, a parked platform).
+  Eigen::Matrix3d step_covariance = Eigen::Matrix3d::Zero();
+  bool usable() const {
+    return status == PoseStatus::kOk || status == PoseStatus::kExtrapolated || status == PoseStatus::kPoor;
+  }
 };
+
+/// One second's localization / ego-motion quality (mean over its scans).
+struct QualitySecond {
+  int64_t second = 0;     ///< floor(stamp / 1 s)
+  double quality = 0.0;   ///< mean quality [0, 1]
+  int scans = 0;
+  bool lost = false;      ///< lost (map) or poor (scan matching) at the end of the second
+};
+
+/// Adds one scan's quality to the per-second list (stamp order).
+void addQualitySecond(std::vector<QualitySecond>& seconds, int64_t stamp_ns, double quality, bool lost);
 
 class PoseProvider {
  public:
@@ -60,6 +83,9 @@ class PoseProvider {
   virtual PlatformPose poseAt(int64_t stamp_ns) = 0;
   /// e.g. "wheel odometry (nav_msgs/Odometry on /odom of x.bag), interpolated".
   virtual std::string describe() const = 0;
+  /// The quality figure per second, where the provider has one (scan
+  /// matching, map localization); nullptr otherwise.
+  virtual const std::vector<QualitySecond>* qualitySeconds() const { return nullptr; }
   const SkipCounter& skips() const { return skips_; }
 
  protected:

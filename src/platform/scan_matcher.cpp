@@ -108,6 +108,9 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
   }
   // The prior.
   geometry::Pose2 prior = initial_;
+  bool prior_from_odometry = false;
+  const double step_s =
+      trajectory_.empty() ? 0.0 : std::min(1.0, nsToSeconds(scan.stamp_ns - trajectory_.back().first));
   if (!trajectory_.empty()) {
     const auto& [t1, T1] = trajectory_.back();
     bool from_odometry = false;
@@ -116,6 +119,7 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
       if (a.usable() && b.usable()) {
         prior = T1 * (a.T_site_platform.inverse() * b.T_site_platform);
         from_odometry = true;
+        prior_from_odometry = true;
       }
     }
     if (!from_odometry) {
@@ -200,6 +204,21 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
     lm.map_dirty = true;
     lm.last_keyframe_pose = pose;
   }
+  // How sure this step is, and whether the ego-motion is measured at all.
+  if (first_ns_ == INT64_MIN) first_ns_ = scan.stamp_ns;
+  if (rec.matched) last_trusted_ns_ = scan.stamp_ns;
+  const double sm = options_.match_sigma_m, sa = geometry::degToRad(options_.match_sigma_deg);
+  if (rec.matched || prior_from_odometry || trajectory_.empty()) {
+    last_step_cov_ = Eigen::Vector3d(sm * sm, sm * sm, sa * sa).asDiagonal();
+  } else {
+    const double v = options_.prior_speed_sigma_mps * step_s;
+    const double w = geometry::degToRad(options_.prior_turn_sigma_degps) * step_s;
+    last_step_cov_ = Eigen::Vector3d(v * v + sm * sm, v * v + sm * sm, w * w + sa * sa).asDiagonal();
+  }
+  const int64_t since = scan.stamp_ns - (last_trusted_ns_ == INT64_MIN ? first_ns_ : last_trusted_ns_);
+  poor_ = !odometry_ && since > secondsToNs(options_.poor_after_s);
+  rec.poor = poor_;
+  addQualitySecond(seconds_, scan.stamp_ns, rec.matched ? rec.goodness : 0.0, poor_);
   if (!trajectory_.empty() && trajectory_.back().first == scan.stamp_ns) trajectory_.back().second = pose;
   else trajectory_.emplace_back(scan.stamp_ns, pose);
   while (trajectory_.size() > 64) trajectory_.pop_front();
@@ -211,7 +230,9 @@ PlatformPose ScanMatchingPoseProvider::poseAt(int64_t t) {
   PlatformPose out;
   out.stamp_ns = t;
   if (!poseOnTrajectory(trajectory_, t, out)) return out;
-  if (!records_.empty()) out.quality = records_.back().goodness;
+  if (!records_.empty()) out.quality = records_.back().matched ? records_.back().goodness : 0.0;
+  if (!trajectory_.empty() && t == trajectory_.back().first) out.step_covariance = last_step_cov_;
+  if (poor_) out.status = PoseStatus::kPoor;
   return out;
 }
 

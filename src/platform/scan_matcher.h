@@ -7,6 +7,7 @@
 /// velocity. A match that explains too few points is not trusted: the pose
 /// follows the prior and the scan is counted.
 
+#include <climits>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -41,6 +42,20 @@ struct ScanMatchingOptions {
   double min_goodness = 0.45;
   double max_correction_m = 0.5;
   double max_correction_deg = 15.0;
+  /// Without odometry, no trusted match for this long makes the ego-motion
+  /// poor (PoseStatus::kPoor, said on stderr and STATUS_): the pose is the
+  /// constant-velocity prior's, a guess [s].
+  double poor_after_s = 1.0;
+  /// How unsure one step's motion is (1 sigma, PlatformPose::step_covariance,
+  /// which widens every track's prediction): a trusted match (or the
+  /// odometry prior) per step, and the constant-velocity prior alone per
+  /// second of the step (the platform's unmeasured speed and turn rate).
+  /// person_following_outdoor (never matched) with 0 / 0.5 / 1 m/s (15 deg/s):
+  /// 3 identity changes each, mean error 0.071 / 0.074 / 0.079 m.
+  double match_sigma_m = 0.02;
+  double match_sigma_deg = 0.5;
+  double prior_speed_sigma_mps = 0.5;
+  double prior_turn_sigma_degps = 15.0;
 };
 
 /// One matched scan (for diagnostics and benchmarks).
@@ -51,6 +66,7 @@ struct MatchRecord {
   double goodness = 0.0;      ///< CICP goodness [0, 1]
   int iterations = 0;
   double cpu_ms = 0.0;        ///< thread CPU time of this scan's match [ms]
+  bool poor = false;          ///< ego-motion poor after this scan
 };
 
 class ScanMatchingPoseProvider : public PoseProvider {
@@ -66,6 +82,9 @@ class ScanMatchingPoseProvider : public PoseProvider {
   std::string describe() const override;
 
   const std::vector<MatchRecord>& records() const { return records_; }
+  /// Quality per second: the mean over its scans of the match's goodness
+  /// when trusted, 0 when not (the motion was not measured); `lost` = poor.
+  const std::vector<QualitySecond>* qualitySeconds() const override { return &seconds_; }
   int64_t matched() const { return matched_; }
   int64_t rejected() const { return rejected_; }
 
@@ -79,6 +98,10 @@ class ScanMatchingPoseProvider : public PoseProvider {
   std::vector<MatchRecord> records_;
   int64_t matched_ = 0, rejected_ = 0;
   geometry::Pose2 initial_;
+  int64_t first_ns_ = INT64_MIN, last_trusted_ns_ = INT64_MIN;
+  bool poor_ = false;
+  Eigen::Matrix3d last_step_cov_ = Eigen::Matrix3d::Zero();
+  std::vector<QualitySecond> seconds_;
 };
 
 }  // namespace laflector::platform

@@ -20,6 +20,7 @@ std::string sensorStateName(int state) {
     case S::STATE_ENDED: return "ended";
     case S::STATE_BUMPED: return "bumped";
     case S::STATE_LOST: return "lost";
+    case S::STATE_POOR: return "poor";
     default: return "unknown";
   }
 }

@@ -44,6 +44,8 @@ struct LivePlatform {
   std::string odometry_channel;
   int64_t odometry_msgs = 0;
   std::vector<std::string> lost;  ///< per sensor: why its last scan had no platform pose ("" = it had one)
+  std::vector<std::string> poor;  ///< per sensor: the ego-motion was poor at its last scan ("" = measured)
+  platform::EgoMotionWatch ego;
   std::vector<platform::MotionWatch> watches;  ///< static site only
   std::vector<std::string> moving;              ///< per sensor: the "is moving" message, "" = not moving
 };
@@ -105,6 +107,16 @@ class Handler {
       }
       plat_.lost[s].clear();
       pipe_.setSensorPose(s, *T);
+      const platform::PlatformPose& pp = plat_.poser->last();
+      pipe_.setPlatformMotion(s, pp.T_site_platform, pp.step_covariance, pp.status != platform::PoseStatus::kPoor);
+      const std::string say = plat_.ego.add(pp);
+      if (!say.empty() && !quiet_) std::cerr << "laflector-tracker: " << say << "\n";
+      if (pp.status == platform::PoseStatus::kPoor) {
+        if (plat_.poor[s].empty() || !say.empty())
+          plat_.poor[s] = (say.empty() ? std::string("ego-motion poor") : say) + " (" + plat_.poser->provider().describe() + ")";
+      } else {
+        plat_.poor[s].clear();
+      }
       sensors::OdometrySample out;
       out.stamp_ns = scan.stamp_ns;
       out.frame_id = "site";
@@ -191,6 +203,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   std::vector<SensorHealth> health(site.sensors.size());
   LivePlatform plat;
   plat.lost.resize(site.sensors.size());
+  plat.poor.resize(site.sensors.size());
   plat.moving.resize(site.sensors.size());
   if (site.platform) {
     // Live, the mounts are the site's poses (no static transforms on LCM).
@@ -286,6 +299,10 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
         if (!plat.lost[i].empty() && st.state == laflector_lcm::sensor_status_t::STATE_OK) {
           st.state = laflector_lcm::sensor_status_t::STATE_LOST;
           st.last_error = plat.lost[i];
+        }
+        if (!plat.poor[i].empty() && st.state == laflector_lcm::sensor_status_t::STATE_OK) {
+          st.state = laflector_lcm::sensor_status_t::STATE_POOR;
+          st.last_error = plat.poor[i];
         }
         if (!plat.moving[i].empty() && st.state != laflector_lcm::sensor_status_t::STATE_STALE) {
           st.state = laflector_lcm::sensor_status_t::STATE_ERROR;

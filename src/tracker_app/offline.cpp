@@ -543,6 +543,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
           const auto T = poser->place(s, scan);
           if (!T) continue;
           pipe.setSensorPose(s, *T);
+          const platform::PlatformPose& pp = poser->last();
+          pipe.setPlatformMotion(s, pp.T_site_platform, pp.step_covariance, pp.status != platform::PoseStatus::kPoor);
         }
         pipe.warmUp(s, scan);
         measureScan(s, scan);
@@ -554,6 +556,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     poser = newPoser();  // the tracking pass reads the scans again from the start
     for (auto& w : watches) w = platform::MotionWatch();  // (verdicts in `moving` stay)
   }
+  platform::EgoMotionWatch ego;
   std::vector<std::string> fed_topic(site.sensors.size());
   Progress progress("laflector-tracker", 1000, o.progress && !o.quiet);
   int64_t first_ns = 0, last_ns = 0;
@@ -589,7 +592,12 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
         continue;
       }
       pipe.setSensorPose(s, *T);
-      if (poses_csv) poses_csv->write(scan.stamp_ns, poser->last().T_site_platform);
+      const platform::PlatformPose& pp = poser->last();
+      pipe.setPlatformMotion(s, pp.T_site_platform, pp.step_covariance, pp.status != platform::PoseStatus::kPoor);
+      // Poor ego-motion is said (the first few changes; all are counted).
+      const std::string say = ego.add(pp);
+      if (!say.empty() && !o.quiet && ego.poorSpells() <= 3) std::cerr << "laflector-tracker: " << say << "\n";
+      if (poses_csv) poses_csv->write(scan.stamp_ns, pp.T_site_platform);
     }
     if (fed_topic[s].empty()) fed_topic[s] = scan.topic;
     if (!any) first_ns = scan.stamp_ns;
@@ -618,6 +626,19 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   if (poser) {
     r.platform_posed_scans = poser->placed();
     r.platform_no_pose_scans = poser->noPose();
+    r.platform_poor_scans = ego.poorScans();
+    r.platform_poor_spells = ego.poorSpells();
+    r.platform_poor_s = ego.poorSeconds();
+    if (const auto* q = poser->provider().qualitySeconds()) r.platform_quality = *q;
+    if (ego.poorScans() > 0 && !o.quiet) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "laflector-tracker: ego-motion poor in %lld of %lld placed scans (%.1f s, %lld spells): the "
+                    "platform pose there is a guess (summary JSON platform.quality_per_second)\n",
+                    static_cast<long long>(ego.poorScans()), static_cast<long long>(poser->placed()), ego.poorSeconds(),
+                    static_cast<long long>(ego.poorSpells()));
+      std::cerr << line;
+    }
   }
 
   r.updates = pipe.updates();
@@ -720,6 +741,16 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
   if (!r.platform_source.empty()) {
     s << "  \"platform\": {\"pose_source\": \"" << jsonEscape(r.platform_source)
       << "\", \"posed_scans\": " << r.platform_posed_scans << ", \"no_pose_scans\": " << r.platform_no_pose_scans
+      << ", \"ego_motion_poor_scans\": " << r.platform_poor_scans << ", \"ego_motion_poor_spells\": " << r.platform_poor_spells
+      << ", \"ego_motion_poor_s\": " << r.platform_poor_s << ", \"quality_per_second\": [";
+    for (std::size_t i = 0; i < r.platform_quality.size(); ++i) {
+      const auto& q = r.platform_quality[i];
+      char b[96];
+      std::snprintf(b, sizeof b, "%s{\"t\": %lld, \"quality\": %.3f, \"scans\": %d, \"state\": \"%s\"}", i ? ", " : "",
+                    static_cast<long long>(q.second), q.quality, q.scans, q.lost ? "poor" : "ok");
+      s << b;
+    }
+    s << "]"
       << ", \"notes\": [";
     for (std::size_t i = 0; i < r.platform_notes.size(); ++i)
       s << (i ? ", " : "") << "\"" << jsonEscape(r.platform_notes[i]) << "\"";

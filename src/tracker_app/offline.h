@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/pose_provider.h"
 #include "sensors/odometry.h"
 #include "sensors/scan_source.h"
 #include "tracker_app/track_output.h"
@@ -115,6 +116,10 @@ struct OfflineResult {
   std::string platform_source;
   int64_t platform_posed_scans = 0;
   int64_t platform_no_pose_scans = 0;
+  int64_t platform_poor_scans = 0;   ///< scans placed while the ego-motion was poor (PoseStatus::kPoor)
+  int64_t platform_poor_spells = 0;  ///< times it turned poor
+  double platform_poor_s = 0.0;      ///< time spent poor [s]
+  std::vector<platform::QualitySecond> platform_quality;  ///< the provider's quality per second
   std::vector<std::string> platform_notes;  ///< mounts taken from the recording, ...
   /// A static site: "sensor X is moving: declare a platform ..." for each
   /// sensor found moving (its scans were left out).

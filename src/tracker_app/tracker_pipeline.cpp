@@ -112,6 +112,7 @@ TrackerPipeline::TrackerPipeline(site::Site site, PipelineOptions options)
   detectors_.resize(site_.sensors.size());
   has_scans_.assign(site_.sensors.size(), 0);
   posed_.assign(site_.sensors.size(), 0);
+  platform_motion_.resize(site_.sensors.size());
   visibility_ = std::make_unique<fusion::ScanVisibility>(site::sensorPoses(site_), options_.visibility);
   tracker_.setOracle(visibility_.get());
   tracker_.setClutterMap(&clutter_);
@@ -240,6 +241,22 @@ void TrackerPipeline::setSensorPose(int sensor, const geometry::Pose2& T_site_se
   if (map_ && detectors_[sensor]) detectors_[sensor]->setStaticMap(map_, T_site_sensor);
 }
 
+void TrackerPipeline::setPlatformMotion(int sensor, const geometry::Pose2& T_site_platform,
+                                        const Eigen::Matrix3d& step_covariance, bool estimated) {
+  if (sensor < 0 || sensor >= static_cast<int>(site_.sensors.size())) return;
+  PlatformMotion& m = platform_motion_[static_cast<std::size_t>(sensor)];
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const double c = std::cos(T_site_platform.yaw), s = std::sin(T_site_platform.yaw);
+  R.topLeftCorner<2, 2>() << c, -s, s, c;
+  m.cov_site = R * step_covariance * R.transpose();
+  m.xy = T_site_platform.translation();
+  // Turning poor: what the grid learnt is in a frame no longer known (and
+  // from here on what moves with the platform would look static): it is
+  // emptied, and fed again once the ego-motion is measured.
+  if (!estimated && m.estimated && evidence_) *evidence_ = mapping::EvidenceGrid(options_.detector.evidence);
+  m.estimated = estimated;
+}
+
 void TrackerPipeline::warmUp(int sensor, const sensors::Scan& scan) {
   detection::SensorDetections dets;
   const WarmUpStep step = warmUpExtract(sensor, scan, dets);
@@ -254,8 +271,10 @@ TrackerPipeline::WarmUpStep TrackerPipeline::warmUpExtract(int sensor, const sen
   if (bump_ && !bump_->matchesReference(sensor, scan)) return WarmUpStep::kNothing;  // moved since calibration: not this background
   auto& det = detectorFor(sensor);
   // A sensor on a moving platform learns no background: the warm-up pass
-  // builds what stays put in the evidence grid.
-  if (!det.background()) return options_.moving_platform ? WarmUpStep::kEvidenceOnly : WarmUpStep::kNothing;
+  // builds what stays put in the evidence grid (not while its ego-motion is poor).
+  if (!det.background())
+    return options_.moving_platform && platform_motion_[static_cast<std::size_t>(sensor)].estimated ? WarmUpStep::kEvidenceOnly
+                                                                                                    : WarmUpStep::kNothing;
   try {
     dets = det.process(scan);
   } catch (const InputError&) {
@@ -458,11 +477,12 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan, Extracted* 
     }
   }
   detection::SensorDetections dets;
+  PlatformMotion& motion = platform_motion_[static_cast<std::size_t>(sensor)];
   try {
     if (pre && pre->failed) throw InputError(pre->input_error);
     if (pre) dets = std::move(pre->dets);
     else dets = det->process(scan);
-    addEvidence(sensor, scan);
+    if (motion.estimated) addEvidence(sensor, scan);
   } catch (const InputError& e) {
     // The scan geometry changed (a sensor replaced or reconfigured): start a
     // fresh background for it rather than stop tracking.
@@ -492,6 +512,9 @@ void TrackerPipeline::addScan(int sensor, const sensors::Scan& scan, Extracted* 
   item.seq = scan.seq;
   item.batch = fusion::toSiteFrame(dets, cfg.poseOrIdentity(), sensor);
   item.batch.stamp_ns = scan.stamp_ns;
+  item.batch.platform_motion_cov = motion.cov_site;
+  item.batch.platform_xy = motion.xy;
+  motion.cov_site.setZero();  // one scan's step
   for (auto& m : shapes.measurements) item.batch.measurements.push_back(m);
   item.scan = std::make_shared<const sensors::Scan>(scan);
   item.person_beams = std::move(person);

@@ -104,6 +104,16 @@ class TrackerPipeline {
   /// occlusion reasoning (when the scan is released) use it. Static sites
   /// never call it.
   void setSensorPose(int sensor, const geometry::Pose2& T_site_sensor);
+  /// How sure the platform's ego-motion is for the sensor's next scan (set
+  /// with setSensorPose): `step_covariance` (x, y, yaw in the platform frame
+  /// at T_site_platform) of its motion since the previous scan goes into
+  /// every track's prediction (tracking::MeasurementBatch::platform_motion_cov);
+  /// `estimated` false (ego-motion poor: the pose is the motion prior's) keeps
+  /// the scan out of the evidence grid, which would otherwise learn what
+  /// moves with the platform (the person it follows) as what stays put; on
+  /// turning poor the grid is emptied (learnt in a frame no longer known).
+  void setPlatformMotion(int sensor, const geometry::Pose2& T_site_platform, const Eigen::Matrix3d& step_covariance,
+                         bool estimated);
   /// Learns the background of `sensor` from a scan, and the clutter map from
   /// its detections, without tracking (offline warm-up pass over the start
   /// of a recording).
@@ -194,6 +204,12 @@ class TrackerPipeline {
   std::vector<std::unique_ptr<detection::DetectionPipeline>> detectors_;
   std::vector<char> has_scans_;
   std::vector<char> posed_;  ///< setSensorPose was called for the sensor: items carry their pose
+  struct PlatformMotion {
+    Eigen::Matrix3d cov_site = Eigen::Matrix3d::Zero();  ///< step covariance, site axes
+    Eigen::Vector2d xy{0, 0};
+    bool estimated = true;
+  };
+  std::vector<PlatformMotion> platform_motion_;  ///< per sensor, for its next scan
   std::unique_ptr<fusion::ScanVisibility> visibility_;
   tracking::ClutterMap clutter_;
   std::unique_ptr<mapping::EvidenceGrid> evidence_;

@@ -137,6 +137,7 @@ std::string stateName(int state) {
     case laflector_lcm::sensor_status_t::STATE_ENDED: return "ENDED";
     case laflector_lcm::sensor_status_t::STATE_BUMPED: return "BUMPED";  // the tracker leaves it out
     case laflector_lcm::sensor_status_t::STATE_LOST: return "LOST";      // its platform has no pose: left out
+    case laflector_lcm::sensor_status_t::STATE_POOR: return "POOR";      // its platform's ego-motion is a guess
     default: return "state " + std::to_string(state);
   }
 }

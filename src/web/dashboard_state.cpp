@@ -35,6 +35,7 @@ std::string sensorStateName(int8_t s) {
     case laflector_lcm::sensor_status_t::STATE_ENDED: return "ENDED";
     case laflector_lcm::sensor_status_t::STATE_BUMPED: return "BUMPED";
     case laflector_lcm::sensor_status_t::STATE_LOST: return "LOST";
+    case laflector_lcm::sensor_status_t::STATE_POOR: return "POOR";
     default: return "STATE " + std::to_string(s);
   }
 }

@@ -80,8 +80,25 @@ TEST(MovingDetection, PersonFollowingOutdoorScoredInTheLaserFrame) {
     std::fputs("detector: trees\n", f);
     std::fclose(f);
   }
-  mustRun(bin("tracker") + " --quiet --site " + dir + "/site.yaml --input " + bag + " --tracks-csv " + dir +
-          "/tracks.csv --platform-poses-csv " + dir + "/poses.csv --detector-options " + dir + "/detector.yaml");
+  const auto tr = testing::runCommand(bin("tracker") + " --site " + dir + "/site.yaml --input " + bag +
+                                          " --tracks-csv " + dir + "/tracks.csv --platform-poses-csv " + dir +
+                                          "/poses.csv --detector-options " + dir + "/detector.yaml --summary-json " + dir +
+                                          "/summary.json",
+                                      240);
+  ASSERT_EQ(tr.exit_code, 0) << tr.output;
+  // Scan matching trusts no match on this scan (86 deg, 5.6 m, sunlit
+  // speckle): the ego-motion is poor from the first second on, said on
+  // stderr and in the summary, never a pose at the origin called ok.
+  EXPECT_NE(tr.output.find("ego-motion poor since t="), std::string::npos) << tr.output;
+  const auto summary = nlohmann::json::parse(testing::readFile(dir + "/summary.json"));
+  const auto& plat = summary["platform"];
+  EXPECT_GT(plat["ego_motion_poor_scans"].get<double>(), 0.99 * plat["posed_scans"].get<double>());
+  EXPECT_EQ(plat["ego_motion_poor_spells"].get<int>(), 1);
+  const auto& qs = plat["quality_per_second"];
+  EXPECT_GE(qs.size(), 715u);
+  int poor_seconds = 0;
+  for (const auto& q : qs) poor_seconds += q["state"].get<std::string>() == "poor";
+  EXPECT_GE(poor_seconds, static_cast<int>(qs.size()) - 2);
   const auto j = run(bin("eval") + " --quiet --gt-labels " + labels + " --tracks " + dir + "/tracks.csv --platform-poses " +
                          dir + "/poses.csv --json " + dir + "/eval.json",
                      dir + "/eval.json");
@@ -92,7 +109,7 @@ TEST(MovingDetection, PersonFollowingOutdoorScoredInTheLaserFrame) {
               "mean error %.3f m, %.1f false tracks per minute\n",
               100.0 * tracked, p["frames"].get<int>(), p["id_switches"].get<int>(), j["motp_m"].get<double>(), per_min);
   // Issue 14: >= 95 %, <= 0.10 m, <= 2 identity changes, < 1 false track per
-  // minute; measured 99.2 %, 0.071 m, 3 and 0.8 (10 tracks in 720 s; before
+  // minute; measured 99.1 %, 0.074 m, 3 and 0.9 (11 tracks in 720 s; before
   // moving.cluster_min_width_m: 88 and 15.7). Of the 3 changes two follow
   // the person being out of view (unlabelled) for 86 s and 6.5 s.
   EXPECT_GE(tracked, 0.95);

@@ -5,9 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "common/time.h"
+#include "platform/platform_poses.h"
 #include "platform/scan_matcher.h"
 #include "robot_scene.h"
 
@@ -99,6 +104,71 @@ TEST(ScanMatching, EmptyScansFollowThePriorAndAreCounted) {
   for (const auto& e : est) EXPECT_TRUE(std::isfinite(e.x) && std::isfinite(e.yaw));
   EXPECT_LT(errorsOf(est, run.truth).max_m, 0.2);
   EXPECT_GE(p.matched(), static_cast<int64_t>(run.scans.size()) - 6);
+}
+
+TEST(ScanMatching, NoStructureForASecondIsPoorNeverOkAtTheOrigin) {
+  // 3 s in the furnished room, then 3 s of scans without one return (an
+  // open field past the laser's range), then the room again.
+  auto run = testscene::driveThrough(testscene::furnishedRoom(), 9.0, kMount);
+  const int64_t t0 = run.scans.front().stamp_ns;
+  for (auto& sc : run.scans)
+    if (sc.stamp_ns - t0 >= secondsToNs(3.0) && sc.stamp_ns - t0 < secondsToNs(6.0))
+      std::fill(sc.ranges_m.begin(), sc.ranges_m.end(), std::numeric_limits<float>::infinity());
+  ScanMatchingPoseProvider p({}, run.truth.front(), nullptr);
+  EgoMotionWatch watch;
+  std::vector<std::string> said;
+  int poor_before = 0, poor_in = 0, poor_after = 0, in = 0;
+  double step_ok = 0, step_poor = 0;
+  for (const auto& sc : run.scans) {
+    p.addScan(0, sc, kMount);
+    const PlatformPose pose = p.poseAt(sc.stamp_ns);
+    EXPECT_TRUE(pose.usable());  // placed: the tracking goes on, in the platform's own frame
+    const std::string say = watch.add(pose);
+    if (!say.empty()) said.push_back(say);
+    const double t = nsToSeconds(sc.stamp_ns - t0);
+    const bool poor = pose.status == PoseStatus::kPoor;
+    if (t < 3.0) poor_before += poor;
+    else if (t < 6.0) {
+      ++in;
+      poor_in += poor;
+      if (t > 4.1) EXPECT_TRUE(poor) << t;  // more than 1 s (poor_after_s) without a trusted match
+      if (t > 5.0) step_poor = pose.step_covariance(0, 0);
+    } else if (t > 6.5) poor_after += poor;
+    if (t > 1.0 && t < 2.0) step_ok = pose.step_covariance(0, 0);
+  }
+  EXPECT_EQ(poor_before, 0);
+  EXPECT_GE(poor_in, in / 2);
+  EXPECT_EQ(poor_after, 0);  // measured again once the room is back
+  // A trusted match: 2 cm per step; the prior alone: 0.5 m/s over the step.
+  EXPECT_NEAR(std::sqrt(step_ok), 0.02, 1e-9);
+  EXPECT_GT(std::sqrt(step_poor), 0.04);
+  ASSERT_EQ(said.size(), 2u);
+  EXPECT_NE(said[0].find("ego-motion poor since t="), std::string::npos) << said[0];
+  EXPECT_NE(said[1].find("measured again"), std::string::npos) << said[1];
+  EXPECT_EQ(watch.poorSpells(), 1);
+  EXPECT_GT(watch.poorSeconds(), 1.0);
+  EXPECT_LT(watch.poorSeconds(), 2.5);
+  // Quality per second: 0 (nothing measured) in the blind seconds, high in the room.
+  const auto* q = p.qualitySeconds();
+  ASSERT_NE(q, nullptr);
+  ASSERT_GE(q->size(), 8u);
+  EXPECT_GT((*q)[1].quality, 0.45);
+  EXPECT_FALSE((*q)[1].lost);
+  EXPECT_DOUBLE_EQ((*q)[4].quality, 0.0);
+  EXPECT_TRUE((*q)[5].lost);
+  EXPECT_GT(q->back().quality, 0.45);
+}
+
+TEST(ScanMatching, WithOdometryAPriorIsNeverPoor) {
+  auto run = testscene::driveThrough(testscene::furnishedRoom(), 4.0, kMount);
+  for (auto& sc : run.scans) std::fill(sc.ranges_m.begin(), sc.ranges_m.end(), std::numeric_limits<float>::infinity());
+  auto odo = std::make_unique<OdometryPoseProvider>(OdometryInterpolationOptions{}, run.truth.front(), "odometry");
+  for (const auto& o : run.odometry) odo->addOdometry(o);
+  ScanMatchingPoseProvider p({}, run.truth.front(), std::move(odo));
+  for (const auto& sc : run.scans) {
+    p.addScan(0, sc, kMount);
+    EXPECT_EQ(p.poseAt(sc.stamp_ns).status, PoseStatus::kOk);
+  }
 }
 
 }  // namespace
