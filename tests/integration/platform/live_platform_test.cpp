@@ -151,5 +151,38 @@ TEST(LivePlatform, AMovingSensorInAStaticSiteIsAnError) {
   EXPECT_TRUE(error);
 }
 
+TEST(LivePlatform, ScanMatchingWithoutStructureIsPoorOnStatus) {
+  // Scan matching alone; after 1.5 s in the room the scans see nothing (an
+  // open field past the laser's range): the ego-motion is a guess, POOR on
+  // STATUS_ saying since when, never OK at a made-up pose.
+  auto run = platform::testscene::driveThrough(platform::testscene::furnishedRoom(), 4.0, kMount);
+  for (std::size_t k = 0; k < run.scans.size(); ++k)
+    if (run.t[k] >= 1.5) std::fill(run.scans[k].ranges_m.begin(), run.scans[k].ranges_m.end(), 0.0f);
+  Received rx;
+  int64_t t_poor_from = 0;
+  runLiveWith("platform: {ego_motion: scan_matching}\nsensors:\n  - name: front\n    pose: {x: 0.25, y: 0, yaw_deg: 0}\n",
+              5.0, rx, [&](lcm::LCM& lcm, auto pump) {
+                const auto start = std::chrono::steady_clock::now();
+                for (std::size_t k = 0; k < run.scans.size(); ++k) {
+                  std::this_thread::sleep_until(start + std::chrono::duration<double>(run.t[k]));
+                  if (t_poor_from == 0 && run.t[k] >= 1.5) t_poor_from = wallUtime() + 2000000;  // 1 s + a status period
+                  publishScan(lcm, run.scans[k]);
+                  pump();
+                }
+              });
+  bool ok = false, poor = false;
+  for (const auto& s : rx.status) {
+    ok |= s.state == sensor_status_t::STATE_OK;
+    if (s.state == sensor_status_t::STATE_POOR) {
+      poor = true;
+      EXPECT_NE(s.last_error.find("ego-motion poor since t="), std::string::npos) << s.last_error;
+    }
+    if (s.utime >= t_poor_from && s.utime < t_poor_from + 1000000)
+      EXPECT_NE(s.state, sensor_status_t::STATE_OK) << "OK while the scans see nothing";
+  }
+  EXPECT_TRUE(ok);
+  EXPECT_TRUE(poor);
+}
+
 }  // namespace
 }  // namespace laflector
