@@ -2,6 +2,10 @@
 // --scenario robot, runs 1-5): platform pose error against the truth and
 // CPU time per scan (median, p99), for every way the pose can be had.
 //   build/bench/bench_platform [--runs 1-5] [--duration S]
+// On a real recording (no truth): scan matching alone, its trusted matches,
+// goodness, poor share and CPU time per scan; --range-image PNG draws the
+// scans as beam x time (range as grey, the first 1200 scans from --from).
+//   build/bench/bench_platform --recording BAG --topic T [--range-image PNG [--from SCAN]]
 // CPU time is the thread's (CLOCK_THREAD_CPUTIME_ID), so a loaded machine
 // stretches wall time but hardly these figures.
 
@@ -15,7 +19,11 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "platform/map_localizer.h"
+#include "sensors/scan_source.h"
 #include "platform/platform_poses.h"
 #include "platform/pose_eval.h"
 #include "sim/simulate.h"
@@ -44,15 +52,71 @@ struct Variant {
       make;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int run0 = 1, run1 = 5;
-  double duration = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--runs")) std::sscanf(argv[i + 1], "%d-%d", &run0, &run1);
-    if (!std::strcmp(argv[i], "--duration")) duration = std::atof(argv[i + 1]);
+/// Scan matching alone over a real recording's scans of `topic`.
+int benchRecording(const std::string& path, const std::string& topic, const std::string& range_image, int from) {
+  sensors::SourceOptions so;
+  so.topics = {topic};
+  so.quiet = true;
+  const std::vector<sensors::Scan> scans = sensors::readAllScans(path, so);
+  if (scans.empty()) {
+    std::fprintf(stderr, "bench_platform: no scans of %s in %s\n", topic.c_str(), path.c_str());
+    return 1;
   }
+  platform::ScanMatchingPoseProvider p({}, std::nullopt, nullptr);
+  std::vector<double> cpu, good;
+  int64_t poor = 0, returns = 0;
+  for (const auto& sc : scans) {
+    const double c0 = cpuMs();
+    p.addScan(0, sc, geometry::Pose2());
+    const platform::PlatformPose pose = p.poseAt(sc.stamp_ns);
+    cpu.push_back(cpuMs() - c0);
+    poor += pose.status == platform::PoseStatus::kPoor;
+    for (std::size_t i = 0; i < sc.size(); ++i) returns += sc.isReturn(i);
+  }
+  for (const auto& r : p.records()) good.push_back(r.goodness);
+  std::printf("| recording | scans | returns per scan | trusted matches | goodness median / p90 | poor | CPU ms/scan median | p99 |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| %s | %zu | %.1f | %lld | %.2f / %.2f | %.1f %% | %.2f | %.2f |\n", path.substr(path.rfind('/') + 1).c_str(),
+              scans.size(), static_cast<double>(returns) / static_cast<double>(scans.size()),
+              static_cast<long long>(p.matched()), quantile(good, 0.5), quantile(good, 0.9),
+              100.0 * static_cast<double>(poor) / static_cast<double>(scans.size()), quantile(cpu, 0.5),
+              quantile(cpu, 0.99));
+  if (!range_image.empty()) {
+    const int beams = static_cast<int>(scans.front().size()), n = 1200;
+    cv::Mat img(beams, n, CV_8UC1, cv::Scalar(255));
+    for (int k = 0; k < n && from + k < static_cast<int>(scans.size()); ++k) {
+      const auto& sc = scans[static_cast<std::size_t>(from + k)];
+      for (int i = 0; i < beams && i < static_cast<int>(sc.size()); ++i)
+        if (sc.isReturn(static_cast<std::size_t>(i)))
+          img.at<uint8_t>(beams - 1 - i, k) = static_cast<uint8_t>(
+              std::min(230.0, 230.0 * sc.ranges_m[static_cast<std::size_t>(i)] / std::max(0.1f, sc.range_max_m)));
+    }
+    if (!cv::imwrite(range_image, img)) {
+      std::fprintf(stderr, "bench_platform: cannot write %s\n", range_image.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+int benchMain(int argc, char** argv) {
+  int run0 = 1, run1 = 5, from = 0;
+  double duration = 0;
+  std::string recording, topic, range_image;
+  for (int i = 1; i < argc; ++i) {
+    const bool has = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--runs") && has) std::sscanf(argv[++i], "%d-%d", &run0, &run1);
+    else if (!std::strcmp(argv[i], "--duration") && has) duration = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--recording") && has) recording = argv[++i];
+    else if (!std::strcmp(argv[i], "--topic") && has) topic = argv[++i];
+    else if (!std::strcmp(argv[i], "--range-image") && has) range_image = argv[++i];
+    else if (!std::strcmp(argv[i], "--from") && has) from = std::atoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "bench_platform: unknown or incomplete argument '%s' (--runs A-B, --duration S, --recording BAG --topic T [--range-image PNG [--from SCAN]])\n", argv[i]);
+      return 2;
+    }
+  }
+  if (!recording.empty()) return benchRecording(recording, topic, range_image, std::max(0, from));
   const std::vector<Variant> variants = {
       {"odometry (interpolated)", true,
        [](const sim::SimOutput&, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider> o)
@@ -129,4 +193,15 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return benchMain(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_platform: %s\n", e.what());
+    return 1;
+  }
 }
