@@ -18,6 +18,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/detections_t.hpp>
+#include <laflector_lcm/odometry_t.hpp>
 #include <laflector_lcm/sensor_status_t.hpp>
 #include <laflector_lcm/tracks_t.hpp>
 #include <laflector_lcm/zone_counts_t.hpp>
@@ -27,6 +28,7 @@
 #include "common/skip_counter.h"
 #include "common/time.h"
 #include "detection/lcm_detection_codec.h"
+#include "sensors/lcm_odometry_codec.h"
 #include "report/live.h"
 #include "sensors/lcm_live_source.h"
 #include "tracker_app/tracker_pipeline.h"
@@ -59,6 +61,7 @@ struct Inbox {
   std::vector<std::optional<laflector_lcm::sensor_status_t>> status;  // newest per sensor
   std::vector<std::optional<detection::SensorDetections>> detections;  // newest per sensor
   std::optional<laflector_lcm::zone_counts_t> counts;
+  std::vector<geometry::Pose2> platform;  // PLATFORM_POSE since the last hand-over
   int64_t messages = 0;  // non-scan messages accepted
   std::vector<std::pair<std::string, std::string>> skips;  // reason, detail
 };
@@ -93,6 +96,13 @@ class Handler {
     if (s < 0) return;
     ++inbox_.messages;
     inbox_.status[static_cast<std::size_t>(s)] = *msg;
+  }
+
+  void onPlatformPose(const lcm::ReceiveBuffer*, const std::string&, const laflector_lcm::odometry_t* msg) {
+    if (!std::isfinite(msg->x) || !std::isfinite(msg->y) || !std::isfinite(msg->yaw)) return;
+    std::lock_guard<std::mutex> lock(inbox_.mutex);
+    ++inbox_.messages;
+    if (inbox_.platform.size() < 4096) inbox_.platform.emplace_back(msg->x, msg->y, msg->yaw);
   }
 
   void onCounts(const lcm::ReceiveBuffer*, const std::string&, const laflector_lcm::zone_counts_t* msg) {
@@ -209,6 +219,14 @@ class LiveState {
     newest_stamp_s_ = std::max(newest_stamp_s_, nsToSeconds(d.stamp_ns));
   }
 
+  /// A platform pose (PLATFORM_POSE): the newest is drawn, the last 3000 as its path.
+  void addPlatformPose(const geometry::Pose2& p) {
+    platform_ = p;
+    if (platform_path_.empty() || (platform_path_.back() - p.translation()).norm() > 0.02)
+      platform_path_.push_back(p.translation());
+    if (platform_path_.size() > 3000) platform_path_.pop_front();
+  }
+
   void setStatus(int s, const laflector_lcm::sensor_status_t& msg, int64_t now_us) {
     sensors_[static_cast<std::size_t>(s)].status = msg;
     sensors_[static_cast<std::size_t>(s)].status_wall_us = now_us;
@@ -312,6 +330,8 @@ class LiveState {
     f.time_text = newest_stamp_s_ > 0 ? clockText(newest_stamp_s_) : "live: waiting for data";
     f.tracks_source = remote_tracks ? "tracks: TRACKS (laflector-tracker)" : "tracks: the viewer's tracker";
     if (remote_counts) f.status_lines.push_back("counts: ZONE_COUNTS");
+    f.platform = platform_;
+    f.platform_path.assign(platform_path_.begin(), platform_path_.end());
     return f;
   }
 
@@ -334,6 +354,8 @@ class LiveState {
   const RenderJob& job_;
   std::vector<geometry::Pose2> poses_;
   std::vector<Sensor> sensors_;
+  std::optional<geometry::Pose2> platform_;
+  std::deque<Eigen::Vector2d> platform_path_;
   std::vector<LiveTrack> current_;
   std::map<int64_t, std::deque<analytics::TrackSample>> history_;
   int64_t tracks_wall_us_ = -1;
@@ -368,6 +390,7 @@ RenderResult runLiveView(const RenderJob& job) {
   // dispatches these too (the instance is handled by that thread only).
   lcm->subscribe("TRACKS", &Handler::onTracks, &handler);
   lcm->subscribe("ZONE_COUNTS", &Handler::onCounts, &handler);
+  if (site.platform) lcm->subscribe(sensors::kPlatformPoseChannel, &Handler::onPlatformPose, &handler);
   sensors::LcmLiveOptions so;
   so.url = job.lcm_url;
   for (const auto& s : site.sensors) {
@@ -477,6 +500,8 @@ RenderResult runLiveView(const RenderJob& job) {
           inbox.detections[i].reset();
         }
         if (inbox.counts) state.setCounts(*inbox.counts, t);
+        for (const auto& p : inbox.platform) state.addPlatformPose(p);
+        inbox.platform.clear();
         inbox.counts.reset();
       }
       for (const auto& [reason, detail] : sk) skips.skip(reason, detail);

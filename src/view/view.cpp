@@ -24,6 +24,7 @@ namespace {
 using plot::Align;
 
 const cv::Scalar kGrey(170, 170, 170);  // a sensor that is not delivering
+const cv::Scalar kPlatformColor(150, 60, 20);  // the platform and its path (BGR: dark blue)
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -315,10 +316,25 @@ struct Renderer::Impl {
 
   cv::Mat draw(const Frame& f) {
     cv::Mat img = base.clone();
+    const double ppm = view->pxPerMetre();
+    if (f.platform_path.size() > 1) {
+      std::vector<cv::Point> pts;
+      for (const auto& q : f.platform_path) pts.push_back(view->toPxi(q));
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{pts}, false, kPlatformColor, 2, cv::LINE_AA);
+    }
+    if (f.platform) {
+      // The platform: a triangle 0.5 m long along its heading.
+      const geometry::Pose2& P = *f.platform;
+      const std::vector<cv::Point> tri = {view->toPxi(P * Eigen::Vector2d(0.3, 0.0)), view->toPxi(P * Eigen::Vector2d(-0.2, 0.18)),
+                                          view->toPxi(P * Eigen::Vector2d(-0.2, -0.18))};
+      cv::fillConvexPoly(img, tri, kPlatformColor, cv::LINE_AA);
+    }
     if (opt.raw_points) {
       for (const auto& s : f.scans) {
         const auto& scan = *s.scan;
-        const auto& T = poses[static_cast<std::size_t>(s.sensor)];
+        // On a platform the site's sensor poses are mounts on it.
+        const geometry::Pose2 T = f.platform && site.platform ? *f.platform * poses[static_cast<std::size_t>(s.sensor)]
+                                                             : poses[static_cast<std::size_t>(s.sensor)];
         const cv::Scalar c = s.grey ? kGrey : sensorColor(s.sensor);
         for (std::size_t b = 0; b < scan.size(); ++b) {
           if (!scan.isReturn(b)) continue;
@@ -336,7 +352,6 @@ struct Renderer::Impl {
         }
       }
     }
-    const double ppm = view->pxPerMetre();
     for (const auto& a : f.tracks) {
       const cv::Scalar c = plot::trackColor(a.id);
       if (opt.trails && a.trail.size() > 1) {

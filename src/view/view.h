@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +103,11 @@ struct Frame {
   double progress = -1.0;                 ///< time bar fraction in [0, 1]; < 0: no bar
   std::string tracks_source;              ///< legend line, e.g. "tracks: from CSV"
   std::vector<std::string> status_lines;  ///< extra panel lines (live: message counts)
+  /// A site on a moving platform (live: PLATFORM_POSE): where it is now
+  /// (drawn as a triangle along its heading; the sensors' points are placed
+  /// at it * their mounts) and where it went (oldest first, drawn as a line).
+  std::optional<geometry::Pose2> platform;
+  std::vector<Eigen::Vector2d> platform_path;
 };
 
 /// Draws frames of one recording, or of live data.

@@ -680,6 +680,40 @@ TEST(LiveViewTest, NodesSendingOnlyDetectionsAreTrackedByTheViewerInAutoMode) {
   EXPECT_EQ(checkTracks(last, {0, 0}, shown, ren, emptyFrame(ren), drawn, t_last), 1);
 }
 
+TEST(LiveViewTest, ThePlatformAndItsPathAreDrawnAndItsSensorsPointsRideOnIt) {
+  // A site on a platform (live: PLATFORM_POSE): its sensor's pose is a mount
+  // on it; the frame holds the platform's pose and path.
+  site::Site site;
+  site.platform = site::PlatformConfig();
+  site::SensorConfig sc;
+  sc.name = "front";
+  sc.pose = geometry::Pose2(0.3, 0.0, 0.0);
+  site.sensors.push_back(sc);
+  ViewOptions o;
+  Renderer ren(site, bounds(), o);
+  sensors::Scan scan;
+  scan.angle_min_rad = -0.01f;
+  scan.angle_increment_rad = 0.01f;
+  scan.range_min_m = 0.05f;
+  scan.range_max_m = 10.0f;
+  scan.ranges_m.assign(3, 1.5f);  // 1.5 m straight ahead of the sensor
+  Frame f;
+  f.scans.push_back({0, &scan, false});
+  f.platform = geometry::Pose2(5.0, 3.0, 3.14159265358979 / 2);  // facing +y
+  f.platform_path = {{1.0, 1.0}, {3.0, 1.0}, {5.0, 1.0}, {5.0, 3.0}};
+  const cv::Mat img = ren.draw(f);
+  const cv::Mat empty = emptyFrame(ren);
+  const cv::Scalar blue(150, 60, 20);
+  EXPECT_GT(colorNear(img, ren.toPixel({5.0, 3.0}), blue, 3, 30), 10) << "no platform";
+  EXPECT_EQ(colorNear(empty, ren.toPixel({5.0, 3.0}), blue, 3, 30), 0);
+  EXPECT_GT(colorNear(img, ren.toPixel({2.0, 1.0}), blue, 2, 30), 2) << "no path";
+  EXPECT_GT(colorNear(img, ren.toPixel({5.0, 2.0}), blue, 2, 30), 2) << "no path";
+  // The returns at platform * mount * (1.5, 0) = (5, 4.8), not at mount * (1.5, 0).
+  const cv::Scalar c = Renderer::sensorColor(0);
+  EXPECT_GT(colorNear(img, ren.toPixel({5.0, 4.8}), c, 3, 40), 0) << "the points are not on the platform";
+  EXPECT_EQ(colorNear(img, ren.toPixel({1.8, 0.0}), c, 3, 40), colorNear(empty, ren.toPixel({1.8, 0.0}), c, 3, 40));
+}
+
 TEST(LiveViewTest, BadUrlAndFlagsAreOneLineErrors) {
   const std::string dir = testing::makeTempDir("live_errors");
   std::ofstream(dir + "/site.yaml") << "sensors:\n  - name: a\n    pose: {x: 0, y: 0, yaw_deg: 0}\n";
