@@ -40,7 +40,11 @@ struct Track {
   int64_t last_occupied_ns = -1;    // last time a beam ended on it while it stood
   int64_t dup_since_ns = -1;        // start of the current near-duplicate episode
   bool held = false;
-  bool hidden = false;              // the last sensor that could tell said it is occluded
+  // Per sensor (bit s), its latest scan said the track is occluded: each
+  // scan re-judges its own bit (a sensor that no longer sees anything in
+  // front, or no longer has it in view, stops hiding it). Hidden while any
+  // bit is set and no sensor sees the place free.
+  uint64_t hidden_from = 0;
   double seen_speed_mps = 0.0;      // speed after the last hit
   Eigen::Vector2d birth_m{0, 0};    // where it was born
   double travel_m = 0.0;            // farthest it has been from there
@@ -206,7 +210,7 @@ struct Tracker::Impl {
   void markSeen(Track& t, int sensor, int64_t stamp) {
     t.last_seen_ns = stamp;
     t.first_free_miss_ns = -1;
-    t.hidden = false;
+    t.hidden_from = 0;
     if (sensor >= 0 && sensor < kMaxSensors) {
       if (static_cast<int>(t.seen_by_ns.size()) <= sensor) t.seen_by_ns.resize(sensor + 1, -1);
       t.seen_by_ns[sensor] = stamp;
@@ -381,16 +385,20 @@ struct Tracker::Impl {
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       if (hit[i]) continue;
       Track& t = tracks[i];
-      bool free = false, occupied = false, occluded = false;
+      bool free = false, occupied = false;
       for (int s : batch.sensors) {
         const Visibility v = oracle ? oracle->query(s, positions[i], positions, static_cast<int>(i)) : Visibility::kFree;
         if (v == Visibility::kFree) free = true;
         if (v == Visibility::kOccupied) occupied = true;
-        if (v == Visibility::kOccluded) occluded = true;
+        // This sensor's verdict replaces its last one (out of view or
+        // occupied: it hides nothing); other sensors' verdicts stand.
+        const uint64_t bit = uint64_t{1} << std::min(std::max(s, 0), 63);
+        if (v == Visibility::kOccluded && (!inside_site || inside_site(positions[i])))
+          t.hidden_from |= bit;
+        else
+          t.hidden_from &= ~bit;
       }
-      // Out of view or unknown tells nothing: the last verdict stands.
-      if (free) t.hidden = false;
-      else if (occluded) t.hidden = !inside_site || inside_site(positions[i]);
+      if (free) t.hidden_from = 0;
       const double speed = t.filter->mean().tail<2>().norm();
       if (occupied && !free && t.established() && speed < L.stationary_speed_mps &&
           t.seen_speed_mps < L.stationary_speed_mps && (t.travel_m >= L.hold_min_travel_m || t.by_shape)) {
@@ -430,7 +438,7 @@ struct Tracker::Impl {
         // A held track is a person standing in view: confirmed, not coasting.
         // Unseen and hidden: occluded (published) for max_shown_occluded_s.
         if (unseen <= L.coast_after_s || hold_ok) t.state = TrackState::kConfirmed;
-        else if (t.hidden && unseen <= L.max_shown_occluded_s) t.state = TrackState::kOccluded;
+        else if (t.hidden_from != 0 && unseen <= L.max_shown_occluded_s) t.state = TrackState::kOccluded;
         else t.state = TrackState::kCoasting;
         if (hold_ok) {
           remove = false;

@@ -195,6 +195,59 @@ TEST(TrackerTest, HiddenTrackIsOccludedForMaxShownThenCoasting) {
   EXPECT_NEAR(coast, 0.35, 0.06);  // coast_after_s
 }
 
+/// Answers per sensor whatever the test set last.
+class PerSensorOracle : public VisibilityOracle {
+ public:
+  Visibility query(int sensor, const Eigen::Vector2d&, const std::vector<Eigen::Vector2d>&, int) const override {
+    return sensor >= 0 && sensor < 2 ? v[sensor] : Visibility::kUnknown;
+  }
+  Visibility v[2] = {Visibility::kOccluded, Visibility::kOccluded};
+};
+
+// Each scan re-judges its own sensor's verdict (issue 13: a track stayed
+// occluded while its only sensor no longer had anything in front of it).
+// One sensor: hidden, then out of its view -> no longer shown hidden. Two
+// sensors: one hides it and the other loses it from view -> still hidden;
+// the first no longer hides it either -> not hidden.
+TEST(TrackerTest, EachScanRejudgesItsSensorsOcclusionVerdict) {
+  auto walk = [](Tracker& tr, int sensors) {
+    int k = 0;
+    for (; k < 20; ++k)
+      for (int s = 0; s < sensors; ++s) tr.update(batch((k * 100 + s) * kMs, {{0.1 * k, 0.0}}, s));
+    return k;
+  };
+  {
+    PerSensorOracle oracle;
+    Tracker tr(TrackerOptions{}, &oracle);
+    int k = walk(tr, 1);
+    for (int n = 0; n < 5; ++n, ++k) tr.update(batch(k * 100 * kMs, {}, 0));
+    ASSERT_EQ(tr.confirmedTracks().size(), 1u);
+    EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kOccluded);
+    oracle.v[0] = Visibility::kOutOfView;  // walked out of the field of view
+    tr.update(batch(k * 100 * kMs, {}, 0));
+    ASSERT_EQ(tr.tracks().size(), 1u);
+    EXPECT_EQ(tr.tracks()[0].state, TrackState::kCoasting) << "out of view is not hidden";  // kept, not shown
+  }
+  {
+    PerSensorOracle oracle;
+    Tracker tr(TrackerOptions{}, &oracle);
+    int k = walk(tr, 2);
+    for (int n = 0; n < 5; ++n, ++k)
+      for (int s = 0; s < 2; ++s) tr.update(batch((k * 100 + s) * kMs, {}, s));
+    ASSERT_EQ(tr.confirmedTracks().size(), 1u);
+    EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kOccluded);
+    oracle.v[1] = Visibility::kOutOfView;
+    for (int n = 0; n < 3; ++n, ++k)
+      for (int s = 0; s < 2; ++s) tr.update(batch((k * 100 + s) * kMs, {}, s));
+    ASSERT_EQ(tr.confirmedTracks().size(), 1u);
+    EXPECT_EQ(tr.confirmedTracks()[0].state, TrackState::kOccluded) << "sensor 0 still hides it";
+    oracle.v[0] = Visibility::kOutOfView;
+    tr.update(batch(k * 100 * kMs, {}, 0));
+    ASSERT_EQ(tr.tracks().size(), 1u);
+    EXPECT_EQ(tr.tracks()[0].state, TrackState::kCoasting) << "no sensor hides it any more";
+  }
+}
+
 // Two people pass through each other's outline at 90 degrees: while the
 // detector sees one merged blob between them, neither track fuses it (both
 // keep their own velocity) and each leaves the pass on its own course.
