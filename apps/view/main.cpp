@@ -22,9 +22,10 @@ int main(int argc, char** argv) {
                   static_cast<long long>(r.snapshots), static_cast<long long>(r.scans),
                   static_cast<long long>(r.tracks), r.tracks_computed ? "tracker" : "CSV");
     if (j.check_people)
-      std::printf("people drawn %lld, without a return within 0.35 m or an occluder %lld; longest %.2f s (track %lld "
-                  "from %.2f s)\n",
+      std::printf("people drawn %lld, without a return within 0.35 m or an occluder %lld (%lld drawn hidden); longest "
+                  "%.2f s (track %lld from %.2f s)\n",
                   static_cast<long long>(r.people_drawn), static_cast<long long>(r.people_unexplained),
+                  static_cast<long long>(r.people_unexplained_occluded),
                   r.longest_unexplained_s, static_cast<long long>(r.longest_unexplained_track),
                   r.longest_unexplained_from_s);
     return 0;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct TrackSample {
   double vy_mps = 0.0;  ///< [m/s]
   /// Hidden from the sensors (tracker state `occluded`): a predicted position.
   bool occluded = false;
+  /// Drawn (held, or joined to the next sample) no later than this [s]: the
+  /// tracker stopped publishing the track then (laflector-view's own
+  /// tracks: coasting unseen in clear view). +inf: no such limit.
+  double not_after_s = std::numeric_limits<double>::infinity();
 };
 
 struct Track {

@@ -22,6 +22,7 @@
 #include "tracker_app/bump_guard.h"
 #include "tracker_app/prefetch_source.h"
 #include "tracker_app/recalibrated_site.h"
+#include "tracker_app/scan_history.h"
 #include "tracker_app/track_output.h"
 #include "tracking/fixed_lag_smoother.h"
 
@@ -233,7 +234,9 @@ class BackgroundSurfaces {
 class StagedSink {
  public:
   using Sink = std::function<void(int64_t, int64_t, const std::vector<tracking::TrackView>&)>;
-  explicit StagedSink(Sink sink) : sink_(std::move(sink)), queue_(16) {
+  /// `on_scan` (may be empty) gets each update's scan just before its tracks, on the writer's thread.
+  explicit StagedSink(Sink sink, std::function<void(const PastScan&)> on_scan = {})
+      : sink_(std::move(sink)), on_scan_(std::move(on_scan)), queue_(16) {
     batch_.reserve(kBatch);
     thread_ = std::thread([this] { run(); });
   }
@@ -243,8 +246,8 @@ class StagedSink {
   }
   StagedSink(const StagedSink&) = delete;
   StagedSink& operator=(const StagedSink&) = delete;
-  void push(int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
-    batch_.push_back({stamp_ns, update_seq, tracks});
+  void push(int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks, PastScan scan = {}) {
+    batch_.push_back({stamp_ns, update_seq, tracks, std::move(scan)});
     if (batch_.size() >= kBatch) send();
   }
   /// Waits until everything pushed is written; rethrows the writer's error.
@@ -259,6 +262,7 @@ class StagedSink {
   struct Update {
     int64_t stamp_ns, update_seq;
     std::vector<tracking::TrackView> tracks;
+    PastScan scan;
   };
   static constexpr std::size_t kBatch = 32;
   void send() {
@@ -276,13 +280,17 @@ class StagedSink {
     try {
       std::vector<Update> b;
       while (queue_.pop(b))
-        for (const Update& u : b) sink_(u.stamp_ns, u.update_seq, u.tracks);
+        for (const Update& u : b) {
+          if (on_scan_) on_scan_(u.scan);
+          sink_(u.stamp_ns, u.update_seq, u.tracks);
+        }
     } catch (...) {
       error_ = std::current_exception();
       queue_.close();
     }
   }
   Sink sink_;
+  std::function<void(const PastScan&)> on_scan_;
   BoundedQueue<std::vector<Update>> queue_;
   std::vector<Update> batch_;
   std::exception_ptr error_;
@@ -474,7 +482,15 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     r.max_concurrent = std::max(r.max_concurrent, confirmed);
   };
   std::unique_ptr<tracking::FixedLagSmoother> smoother;
-  if (o.smooth) smoother = std::make_unique<tracking::FixedLagSmoother>(popt.tracker.smoothing, popt.tracker.motion, emit);
+  // The smoother's hidden rows are judged against the scans of their time
+  // (FixedLagSmoother::setHiddenCheck), kept on the smoother's thread.
+  std::unique_ptr<ScanHistory> history;
+  if (o.smooth) {
+    smoother = std::make_unique<tracking::FixedLagSmoother>(popt.tracker.smoothing, popt.tracker.motion, emit);
+    history = std::make_unique<ScanHistory>(site::sensorPoses(site), popt.visibility,
+                                            2.0 * popt.tracker.smoothing.lag_s + 1.0);
+    smoother->setHiddenCheck([h = history.get()](int64_t t, const Eigen::Vector2d& p) { return h->seenThrough(t, p); });
+  }
   auto sink = [&](int64_t stamp_ns, int64_t update_seq, const std::vector<tracking::TrackView>& tracks) {
     if (smoother) smoother->push(stamp_ns, update_seq, tracks);
     else emit(stamp_ns, update_seq, tracks);
@@ -484,10 +500,16 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   // and the outputs (smoother, files, running counts) are written on
   // another, each stage in order: the same bytes as on one thread.
   std::unique_ptr<StagedSink> staged;
-  if (threads >= 2) staged = std::make_unique<StagedSink>(sink);
+  std::function<void(const PastScan&)> on_scan;
+  if (history) on_scan = [h = history.get()](const PastScan& p) { h->add(p); };
+  if (threads >= 2) staged = std::make_unique<StagedSink>(sink, on_scan);
   pipe.on_update = [&](const UpdateEvent& ev) {
-    if (staged) staged->push(ev.stamp_ns, ev.update_seq, *ev.tracks);
-    else sink(ev.stamp_ns, ev.update_seq, *ev.tracks);
+    if (staged) {
+      staged->push(ev.stamp_ns, ev.update_seq, *ev.tracks, history ? ScanHistory::of(ev) : PastScan{});
+    } else {
+      if (on_scan) on_scan(ScanHistory::of(ev));
+      sink(ev.stamp_ns, ev.update_seq, *ev.tracks);
+    }
   };
   auto openSource = [&]() -> std::unique_ptr<sensors::ScanSource> {
     if (threads >= 2) return std::make_unique<PrefetchSource>(open());
@@ -617,6 +639,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     smoother->flush();
     r.smoother_max_held = static_cast<int64_t>(smoother->maxHeld());
     r.smoother_dropped_hidden = smoother->droppedHidden();
+    r.smoother_hidden_online = smoother->hiddenKeptOnline();
   }
   progress.finish();
   if (csv) csv->close();
@@ -715,6 +738,7 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"smoothing_lag_s\": " << p.tracker.smoothing.lag_s << ",\n"
     << "  \"smoother_max_held\": " << r.smoother_max_held << ",\n"
     << "  \"smoother_dropped_hidden\": " << r.smoother_dropped_hidden << ",\n"
+    << "  \"smoother_hidden_online\": " << r.smoother_hidden_online << ",\n"
     << "  \"duration_s\": " << r.duration_s << ",\n"
     << "  \"scans_per_s\": " << (r.wall_s > 0 ? r.scans / r.wall_s : 0.0) << ",\n"
     << "  \"max_on_static_s\": " << r.max_on_static_s << ",\n"

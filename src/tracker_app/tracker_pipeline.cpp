@@ -606,6 +606,9 @@ void TrackerPipeline::runReleased(std::vector<Item>&& items) {
       ev.sensor = item.sensor;
       ev.update_seq = updates_;
       ev.tracks = &published_;
+      ev.scan = item.scan;
+      ev.person_beams = item.person_beams;
+      ev.T_site_sensor = item.T_site_sensor ? &*item.T_site_sensor : nullptr;
       on_update(ev);
     }
   }

@@ -81,6 +81,12 @@ struct UpdateEvent {
   int sensor = 0;              ///< whose data this update was
   int64_t update_seq = 0;      ///< 1, 2, ...
   const std::vector<tracking::TrackView>* tracks = nullptr;  ///< confirmed + coasting, by id
+  /// The scan this update judged visibility against (null for detection
+  /// input), its person beams (fusion::ScanVisibility::setScan), and the
+  /// sensor's pose when it rides on a moving platform (else null).
+  std::shared_ptr<const sensors::Scan> scan;
+  std::shared_ptr<const std::vector<uint8_t>> person_beams;
+  const geometry::Pose2* T_site_sensor = nullptr;
 };
 
 class TrackerPipeline {

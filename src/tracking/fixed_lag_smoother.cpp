@@ -78,6 +78,15 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
       }
     }
   }
+  if (seen_through_)
+    for (std::size_t f = 0; f < release; ++f)
+      for (std::size_t k = 0; k < out[f].size(); ++k) {
+        if (drop[f][k] || out[f][k].state != TrackState::kOccluded) continue;
+        if (!seen_through_(frames_[f].stamp_ns, out[f][k].x.head<2>())) continue;
+        out[f][k].x = frames_[f].tracks[k].x;  // the online estimate, judged hidden
+        out[f][k].P = frames_[f].tracks[k].P;
+        ++kept_online_;
+      }
   for (std::size_t f = 0; f < release; ++f) {
     std::size_t n = 0;
     for (std::size_t k = 0; k < out[f].size(); ++k)

@@ -20,6 +20,15 @@
 /// (SmoothingOptions::drop_unresolved_hidden); a hidden stretch that ends in
 /// re-acquisition is kept and smoothed.
 ///
+/// A smoothed hidden row is checked against the scans of its time when a
+/// check is set (setHiddenCheck): where no sensor's scan then had anything
+/// in front of the smoothed position nor a return on it (a place the
+/// sensors saw through), the path the smoother drew cannot be where the
+/// hidden person was, and the row keeps the online estimate, which the
+/// tracker judged hidden against those very scans (stationary_populated_2:
+/// a person who walked out past the edge of the field of view, drawn 1 s
+/// through open space in clear view).
+///
 /// With SmoothingOptions::swap_repair the smoothed snapshots go through
 /// tracking::IdentityRepair before the sink: two tracks that exchanged
 /// people in a close encounter get their identities back (it holds another
@@ -54,6 +63,13 @@ class FixedLagSmoother {
   const IdentityRepair* repair() const { return repair_.get(); }
   /// Occluded rows left out (SmoothingOptions::drop_unresolved_hidden).
   int64_t droppedHidden() const { return dropped_; }
+  /// True when the sensors' scans at stamp_ns saw the site point p_site
+  /// [m] through: nothing in front of it, no return on it.
+  using SeenThrough = std::function<bool(int64_t stamp_ns, const Eigen::Vector2d& p_site)>;
+  /// Checks every smoothed occluded row (see above); nullptr: none.
+  void setHiddenCheck(SeenThrough check) { seen_through_ = std::move(check); }
+  /// Occluded rows that kept the online estimate (setHiddenCheck).
+  int64_t hiddenKeptOnline() const { return kept_online_; }
 
  private:
   struct Frame {
@@ -71,6 +87,8 @@ class FixedLagSmoother {
   std::deque<Frame> frames_;
   std::size_t max_held_ = 0;
   int64_t dropped_ = 0;
+  SeenThrough seen_through_;
+  int64_t kept_online_ = 0;
 };
 
 }  // namespace laflector::tracking

@@ -62,6 +62,7 @@ PeopleCheck checkPeople(const site::Site& site, const Recording& rec, const View
         continue;
       }
       ++out.unexplained;
+      if (a.occluded) ++out.unexplained_occluded;
       if (run.frames == 0) run.from_s = t;
       ++run.frames;
       const double len = run.frames * dt;

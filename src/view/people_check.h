@@ -26,6 +26,7 @@ struct PeopleCheck {
   int64_t drawn = 0;         ///< people drawn, summed over frames
   int64_t occluded = 0;      ///< of them, drawn as hidden
   int64_t unexplained = 0;   ///< of them, with no return within radius_m and no occluder
+  int64_t unexplained_occluded = 0;  ///< of those, drawn as hidden (the tracker's occlusion verdict)
   /// Longest run of consecutive frames one track was drawn unexplained [s]
   /// (frames x frame period), its track id, when it started and where.
   double longest_unexplained_s = 0.0;

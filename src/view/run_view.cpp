@@ -87,6 +87,7 @@ RenderResult runView(const RenderJob& job) {
     const PeopleCheck c = checkPeople(site, rec, job.view);
     res.people_drawn = c.drawn;
     res.people_unexplained = c.unexplained;
+    res.people_unexplained_occluded = c.unexplained_occluded;
     res.longest_unexplained_s = c.longest_unexplained_s;
     res.longest_unexplained_track = c.longest_track;
     res.longest_unexplained_from_s = c.longest_from_s - rec.t_begin_s;

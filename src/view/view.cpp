@@ -15,6 +15,7 @@
 #include "common/time.h"
 #include "sensors/scan_source.h"
 #include "sensors/site_resolver.h"
+#include "tracker_app/scan_history.h"
 #include "tracker_app/tracker_pipeline.h"
 #include "tracking/fixed_lag_smoother.h"
 
@@ -72,9 +73,13 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
   const auto poses = site::sensorPoses(site);
   analytics::TrackSetBuilder builder;
   std::map<int64_t, double> last_seen_s;  // per track: when a detection last fed it
+  std::map<int64_t, std::vector<double>> unpublished_s;  // per track: when it was coasting (not published)
   auto emit = [&](int64_t stamp_ns, int64_t, const std::vector<tracking::TrackView>& tracks) {
     for (const auto& t : tracks) {
-      if (!tracking::isPublished(t.state)) continue;  // coasting: no return, not hidden: nobody
+      if (!tracking::isPublished(t.state)) {  // coasting: no return, not hidden: nobody
+        unpublished_s[t.id].push_back(nsToSeconds(stamp_ns));
+        continue;
+      }
       last_seen_s[t.id] = nsToSeconds(t.last_seen_ns);
       analytics::TrackSample s;
       s.occluded = t.state == tracking::TrackState::kOccluded;
@@ -87,7 +92,13 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
     }
   };
   tracking::FixedLagSmoother smoother(popt.tracker.smoothing, popt.tracker.motion, emit);
-  pipe.on_update = [&](const tracker_app::UpdateEvent& ev) { smoother.push(ev.stamp_ns, ev.update_seq, *ev.tracks); };
+  // Hidden rows judged against the scans of their time, as laflector-tracker does.
+  tracker_app::ScanHistory history(poses, popt.visibility, 2.0 * popt.tracker.smoothing.lag_s + 1.0);
+  smoother.setHiddenCheck([&](int64_t t, const Eigen::Vector2d& p) { return history.seenThrough(t, p); });
+  pipe.on_update = [&](const tracker_app::UpdateEvent& ev) {
+    history.add(tracker_app::ScanHistory::of(ev));
+    smoother.push(ev.stamp_ns, ev.update_seq, *ev.tracks);
+  };
   Progress progress("reading " + std::filesystem::path(path).filename().string(), 1000, o.progress);
   sensors::Scan scan;
   while (source->next(scan)) {
@@ -156,6 +167,18 @@ Recording loadRecording(const site::Site& site, const std::string& path, const a
       while (tr.samples.size() > 1 && !tr.samples.back().occluded && tr.samples.back().t_s > it->second + 1e-6)
         tr.samples.pop_back();
     }
+    // Nor where the tracker stopped publishing a track for a while (in clear
+    // view, unseen) before it was seen again: a sample is drawn no later
+    // than the first such update after it.
+    for (auto& tr : rec.tracks.tracks) {
+      const auto it = unpublished_s.find(tr.id);
+      if (it == unpublished_s.end()) continue;
+      const std::vector<double>& u = it->second;  // time order
+      for (auto& s : tr.samples) {
+        const auto next = std::upper_bound(u.begin(), u.end(), s.t_s);
+        if (next != u.end()) s.not_after_s = *next;
+      }
+    }
   }
   return rec;
 }
@@ -180,6 +203,7 @@ std::vector<TrackAt> tracksAt(const analytics::TrackSet& tracks, double t, const
     auto it = std::upper_bound(s.begin(), s.end(), t,
                                [](double v, const analytics::TrackSample& x) { return v < x.t_s; });
     const std::size_t i = static_cast<std::size_t>(it - s.begin()) - 1;
+    if (t > s[i].not_after_s) continue;  // the tracker published nobody here then
     TrackAt a;
     a.id = tr.id;
     if (i + 1 < s.size() && s[i + 1].t_s - s[i].t_s <= o.max_gap_s) {

@@ -189,6 +189,7 @@ struct RenderResult {
   /// an occluder (view/people_check.h), the longest such stretch [s].
   int64_t people_drawn = 0;
   int64_t people_unexplained = 0;
+  int64_t people_unexplained_occluded = 0;  ///< of them, drawn hidden
   double longest_unexplained_s = 0.0;
   int64_t longest_unexplained_track = -1;
   double longest_unexplained_from_s = 0.0;  ///< seconds from the recording's start

@@ -33,6 +33,10 @@ struct Case {
   // pipeline, no warm-up): 0.5-1.5 s and 5.7-22 %.
   double max_unexplained_s;
   double max_unexplained_share;
+  // People drawn hidden with nothing in front (the tracker's occlusion
+  // verdict re-judged per scan, smoothed hidden rows checked against the
+  // scans of their time); before: stationary_populated_2 15 (for 1.0 s).
+  int64_t max_unexplained_hidden;
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.bag; }
@@ -55,15 +59,16 @@ TEST_P(ViewPeople, EveryPersonDrawnHasAReturnNearbyOrAnOccluder) {
       << c.bag << ": track " << k.longest_track << " from " << k.longest_from_s - rec.t_begin_s << " s at ("
       << k.longest_at_m.x() << ", " << k.longest_at_m.y() << ")";
   EXPECT_LE(share, c.max_unexplained_share) << c.bag << ": " << k.unexplained << " of " << k.drawn;
+  EXPECT_LE(k.unexplained_occluded, c.max_unexplained_hidden) << c.bag;
   std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(StaticRecordings, ViewPeople,
-                         ::testing::Values(Case{"stationary_legs_2to4_people", 0.4, 0.045},
-                                           Case{"stationary_populated_1", 0.3, 0.015},
-                                           Case{"stationary_populated_2", 1.0, 0.17},
-                                           Case{"stationary_populated_3", 0.3, 0.05},
-                                           Case{"corridor_sick_walkers", 0.3, 0.03}),
+                         ::testing::Values(Case{"stationary_legs_2to4_people", 0.3, 0.045, 0},
+                                           Case{"stationary_populated_1", 0.3, 0.015, 0},
+                                           Case{"stationary_populated_2", 0.3, 0.14, 1},
+                                           Case{"stationary_populated_3", 0.3, 0.05, 0},
+                                           Case{"corridor_sick_walkers", 0.3, 0.03, 0}),
                          [](const auto& info) { return std::string(info.param.bag); });
 
 // The view's people are the tracker's: every track the view draws is one of

@@ -1,5 +1,7 @@
 #include "tracking/fixed_lag_smoother.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace laflector::tracking {
@@ -95,6 +97,43 @@ TEST(FixedLagSmootherTest, HiddenRowsOfATrackThatEndsUnseenAreLeftOut) {
   };
   EXPECT_EQ(run(true), std::make_pair(int64_t{23}, int64_t{0}));
   EXPECT_EQ(run(false), std::make_pair(int64_t{40}, int64_t{17}));
+}
+
+// A smoothed hidden row whose place the scans of its time saw through (the
+// check says so) keeps the online estimate; the others are smoothed. Here
+// the check sees through everything with x < 2.6 m: the smoothed rows that
+// walk there go back to the (lagging) prediction, judged hidden online.
+TEST(FixedLagSmootherTest, HiddenRowsInAPlaceSeenThroughKeepTheOnlineEstimate) {
+  const Walk w = walk();
+  SmoothingOptions so;
+  so.lag_s = 1.0;
+  std::vector<std::vector<TrackView>> out;
+  FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t, int64_t, const std::vector<TrackView>& v) { out.push_back(v); });
+  std::vector<int64_t> asked;
+  sm.setHiddenCheck([&](int64_t t, const Eigen::Vector2d& p) {
+    asked.push_back(t);
+    return p.x() < 2.6;
+  });
+  for (std::size_t k = 0; k < w.frames.size(); ++k)
+    sm.push(static_cast<int64_t>(k) * 100 * kMs, static_cast<int64_t>(k), w.frames[k]);
+  sm.flush();
+  ASSERT_EQ(out.size(), w.frames.size());
+  int online = 0, smoothed = 0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (w.frames[k][0].state != TrackState::kOccluded) continue;
+    const double x = out[k][0].x(0);
+    if (x == w.frames[k][0].x(0)) {
+      ++online;
+    } else {
+      ++smoothed;
+      EXPECT_GE(x, 2.6) << "a smoothed hidden row where the sensors saw through, at " << k;
+    }
+  }
+  EXPECT_EQ(asked.size(), 14u);  // every hidden row (2.1 .. 3.4 s), once, in time order
+  EXPECT_TRUE(std::is_sorted(asked.begin(), asked.end()));
+  EXPECT_EQ(online, sm.hiddenKeptOnline());
+  EXPECT_GT(online, 0);
+  EXPECT_GT(smoothed, 0);
 }
 
 TEST(FixedLagSmootherTest, HoldsAtMostTwiceTheLagWhateverTheLength) {
