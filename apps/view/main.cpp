@@ -14,9 +14,11 @@ int main(int argc, char** argv) {
   try {
     const auto r = laflector::view::runView(j);
     if (j.live)
-      std::printf("%lld frames, %lld scans, %lld TRACKS, %lld messages (%s)\n", static_cast<long long>(r.frames),
-                  static_cast<long long>(r.scans), static_cast<long long>(r.tracks_messages),
-                  static_cast<long long>(r.messages), r.tracks_computed ? "viewer's tracker" : "TRACKS");
+      std::printf("%lld frames, %lld scans, %lld TRACKS, %lld messages (%s); %lld frames while the viewer's tracker "
+                  "warmed up\n",
+                  static_cast<long long>(r.frames), static_cast<long long>(r.scans),
+                  static_cast<long long>(r.tracks_messages), static_cast<long long>(r.messages),
+                  r.tracks_computed ? "viewer's tracker" : "TRACKS", static_cast<long long>(r.warmup_frames));
     else
       std::printf("%lld frames, %lld snapshots, %lld scans, %lld tracks (%s)\n", static_cast<long long>(r.frames),
                   static_cast<long long>(r.snapshots), static_cast<long long>(r.scans),

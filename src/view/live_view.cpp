@@ -465,6 +465,17 @@ RenderResult runLiveView(const RenderJob& job) {
   bool paused = false;
   cv::Mat frozen;
   int64_t scans = 0;
+  std::vector<int64_t> warm_first_ns(site.sensors.size(), -1);  // per sensor: stamp of its first scan
+  std::vector<int64_t> warm_newest_ns(site.sensors.size(), -1);  // and of its newest
+  const int64_t warm_ns = secondsToNs(job.live_warmup_s);
+  // The most any sensor that sent scans still has to learn [s] (0: none).
+  const auto warmingLeftS = [&] {
+    double left = 0.0;
+    for (std::size_t i = 0; i < warm_first_ns.size(); ++i)
+      if (warm_first_ns[i] >= 0 && warm_newest_ns[i] - warm_first_ns[i] < warm_ns)
+        left = std::max(left, nsToSeconds(warm_first_ns[i] + warm_ns - warm_newest_ns[i]));
+    return left;
+  };
   while (true) {
     // Receive until the next frame is due.
     sensors::Scan scan;
@@ -474,7 +485,19 @@ RenderResult runLiveView(const RenderJob& job) {
       const int k = static_cast<int>(cfg - site.sensors.data());
       ++scans;
       scan.sensor = site.sensors[static_cast<std::size_t>(k)].name;
-      if (pipe) pipe->addScan(k, scan);
+      if (pipe) {
+        // The first live_warmup_s of each sensor's scans teach the site
+        // (background, evidence grid) without tracking, as the offline
+        // warm-up pass does for a recording.
+        int64_t& first = warm_first_ns[static_cast<std::size_t>(k)];
+        if (first < 0) first = scan.stamp_ns;
+        warm_newest_ns[static_cast<std::size_t>(k)] = scan.stamp_ns;
+        if (scan.stamp_ns - first < warm_ns) {
+          pipe->warmUp(k, scan);
+        } else {
+          pipe->addScan(k, scan);
+        }
+      }
       if (renderer && !renderer->hasSensorView(k))
         renderer->setSensorView(k, scan.fovRad(), scan.range_max_m);
       last_data_us = wallUtime();
@@ -557,6 +580,12 @@ RenderResult runLiveView(const RenderJob& job) {
       Frame f = state.frame(wallUtime(), remote);
       f.status_lines.insert(f.status_lines.begin(), std::to_string(scans) + " scans, " +
                                                         std::to_string(res.tracks_messages) + " TRACKS");
+      if (const double left = pipe ? warmingLeftS() : 0.0; left > 0.0) {
+        char line[96];
+        std::snprintf(line, sizeof line, "viewer's tracker warming up: learning the site (%.1f s left)", left);
+        f.status_lines.push_back(line);
+        ++res.warmup_frames;
+      }
       img = renderer->draw(f);
     }
     const ViewKey key = out.show(img);

@@ -169,6 +169,11 @@ struct RenderJob {
   double tracks_timeout_s = 2.0;
   double stale_after_s = 1.0;  ///< a sensor silent this long is drawn STALE [s]
   double warmup_s = 2.0;       ///< wait this long for every sensor's first scan to fix the view [s]
+  /// Live: the viewer's own tracker learns the site (backgrounds, evidence
+  /// grid: TrackerPipeline::warmUp, what laflector-tracker's warm-up pass
+  /// gives a recording) from the first live_warmup_s of each sensor's scans
+  /// before it tracks them; the panel says so meanwhile [s] (0: none).
+  double live_warmup_s = 2.0;
   std::vector<double> bounds_m;  ///< optional fixed view: xmin, ymin, xmax, ymax [m]
   /// --check-people: check every frame's people against the scans
   /// (view/people_check.h) and report it; alone, nothing else needs doing.
@@ -185,6 +190,7 @@ struct RenderResult {
   int64_t messages = 0;         ///< LCM messages handled (scans, TRACKS, ...)
   int64_t tracks_messages = 0;  ///< TRACKS messages
   int64_t local_updates = 0;    ///< updates of the viewer's own tracker
+  int64_t warmup_frames = 0;    ///< frames that said the viewer's tracker is warming up (live_warmup_s)
   /// --check-people: people drawn, and of them without a return nearby or
   /// an occluder (view/people_check.h), the longest such stretch [s].
   int64_t people_drawn = 0;

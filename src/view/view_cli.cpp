@@ -10,6 +10,10 @@ void addViewFlags(CLI::App& app, RenderJob& j) {
   app.add_option("--lcm-url", j.lcm_url, "live: LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--live-tracker", j.live_tracker,
                  "live: track the scans in the viewer: auto (when no TRACKS arrive), always, never");
+  app.add_option("--live-warmup", j.live_warmup_s,
+                 "live: the viewer's tracker learns the site from each sensor's first S seconds of scans before "
+                 "tracking them [s]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--bounds", j.bounds_m, "fixed view XMIN YMIN XMAX YMAX [m] (default: from the site and scans)")
       ->expected(4);
   app.add_option("--stale-after", j.stale_after_s, "live: a sensor silent this long is STALE [s]");

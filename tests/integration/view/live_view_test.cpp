@@ -528,6 +528,12 @@ TEST(LiveViewTest, WithoutTracksTheViewerTracksTheScansAndGreysASilentSensor) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find(" 0 TRACKS, "), std::string::npos) << out;
   EXPECT_NE(out.find("(viewer's tracker)"), std::string::npos) << out;
+  // Its tracker learnt the room from the first 2 s of scans (--live-warmup)
+  // and the panel said so: 10 frames/s for ~2 s.
+  std::smatch warm;
+  ASSERT_TRUE(std::regex_search(out, warm, std::regex(R"((\d+) frames while the viewer's tracker warmed up)"))) << out;
+  EXPECT_GE(std::stoi(warm[1]), 10) << out;
+  EXPECT_LE(std::stoi(warm[1]), 30) << out;
 
   // The viewer's tracks follow the simulated people (ground truth).
   const auto rows = readRows(s.dir + "/recv.csv");
