@@ -6,5 +6,9 @@ lifecycle:
 # The close-pass rule (on by default) is off here: on the real-trajectory
 # scenes it costs the seq_hotel standing stretch IDF1 0.959 -> 0.932; on
 # crowd it gains IDF1 0.65-0.77 -> 0.78-0.86 (docs/tracking.md, Hidden people).
+# The merged-blob model (association.merge_distance_m) replaces it here:
+# crowd seed 1 (tuning) IDF1 mean 0.827 -> 0.850, seeds 0 / 7 (validation)
+# 0.849 -> 0.850 / 0.791 -> 0.808; zara01 0.908 -> 0.933 (docs/tracking.md).
 association:
   pass_distance_m: 0.0
+  merge_distance_m: 0.6

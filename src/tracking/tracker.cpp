@@ -95,7 +95,8 @@ struct Tracker::Impl {
   int64_t next_id = 1;
   // Buffers reused by every update (no allocation per batch).
   std::vector<Vector4d> predicted, means;
-  ByX established_by_x, live_by_x;
+  ByX established_by_x, live_by_x, merge_by_x;
+  std::vector<Eigen::Vector2d> merge_positions;
 
   TrackView view(const Track& t) const {
     TrackView v;
@@ -203,6 +204,61 @@ struct Tracker::Impl {
       if ((z - xk.head<2>()).norm() < A.pass_distance_m) ambiguous = true;
     });
     return ambiguous;
+  }
+
+  /// The established track (not i, no detection of this sensor yet:
+  /// track_to_meas < 0, not already merged) that detection z on track i
+  /// more likely merges with (AssociationOptions::merge_distance_m), or -1.
+  /// `live_by_x`: established tracks by predicted x; `positions`: every
+  /// track's predicted position (occluders for the oracle).
+  int mergePartner(int i, const Measurement& m, const Eigen::Matrix2d& R, const std::vector<int>& track_to_meas,
+                   const std::vector<char>& merged, const ByX& by_x,
+                   const std::vector<Eigen::Vector2d>& positions) const {
+    const auto& A = opt.association;
+    if (A.merge_distance_m <= 0.0 || !tracks[i].established()) return -1;
+    const Eigen::Vector2d pi = positions[i];
+    const Eigen::Matrix2d Pi = tracks[i].filter->covariance().topLeftCorner<2, 2>();
+    const Eigen::Vector2d nu_i = m.z_m - pi;
+    const Eigen::Matrix2d Si = Pi + R;
+    // -2 ln N(nu; 0, S) up to the common constant.
+    const double alone = nu_i.dot(Si.ldlt().solve(nu_i)) + std::log(Si.determinant());
+    double best = alone;
+    int partner = -1;
+    const Eigen::Matrix2d Rm = R + Eigen::Matrix2d::Identity() * A.merge_sigma_m * A.merge_sigma_m;
+    by_x.forEachNear(pi(0), A.merge_distance_m, [&](int k) {
+      if (k == i || track_to_meas[k] >= 0 || merged[k]) return;
+      const Eigen::Vector2d pk = positions[k];
+      if ((pk - pi).norm() >= A.merge_distance_m) return;
+      if (oracle && oracle->query(m.sensor, pk, positions, k) == Visibility::kOccluded) return;  // hidden: not in the blob
+      const Eigen::Matrix2d Pk = tracks[k].filter->covariance().topLeftCorner<2, 2>();
+      const Eigen::Vector2d nu = m.z_m - 0.5 * (pi + pk);
+      const Eigen::Matrix2d S = 0.25 * (Pi + Pk) + Rm;
+      const double c = nu.dot(S.ldlt().solve(nu)) + std::log(S.determinant());
+      if (c < best) {
+        best = c;
+        partner = k;
+      }
+    });
+    return partner;
+  }
+
+  /// Detection m is the merged blob of tracks i and k: both are updated
+  /// through H = [I/2, I/2] on their positions (priors independent), which
+  /// for each track is a position update with z' = p + 2 nu and
+  /// R' = P_other + 4 R_m (predicted quantities of both, before either update).
+  void applyMergedHit(Track& ti, Track& tk, const Measurement& m, const Eigen::Matrix2d& R, int64_t stamp) {
+    const auto& A = opt.association;
+    const Eigen::Matrix2d Rm = R + Eigen::Matrix2d::Identity() * A.merge_sigma_m * A.merge_sigma_m;
+    const Eigen::Vector2d pi = ti.filter->mean().head<2>(), pk = tk.filter->mean().head<2>();
+    const Eigen::Matrix2d Pi = ti.filter->covariance().topLeftCorner<2, 2>();
+    const Eigen::Matrix2d Pk = tk.filter->covariance().topLeftCorner<2, 2>();
+    const Eigen::Vector2d nu = m.z_m - 0.5 * (pi + pk);
+    Measurement mi = m, mk = m;
+    mi.z_m = pi + 2.0 * nu;
+    mk.z_m = pk + 2.0 * nu;
+    applyHit(ti, mi, Pk + 4.0 * Rm, stamp);
+    applyHit(tk, mk, Pi + 4.0 * Rm, stamp);
+    ++stats.merged_updates;
   }
 
   /// What a detection on the track tells whether or not it is fused: the
@@ -362,9 +418,36 @@ struct Tracker::Impl {
         }
         established_by_x.sort();
       }
+      // Merged blobs: partners are chosen against the predictions (before
+      // any hit of this sensor is fused).
+      std::vector<int> merge_with;
+      if (opt.association.merge_distance_m > 0.0) {
+        merge_positions.resize(tracks.size());
+        merge_by_x.clear();
+        for (std::size_t i = 0; i < tracks.size(); ++i) {
+          merge_positions[i] = tracks[i].filter->mean().head<2>();
+          if (tracks[i].established()) merge_by_x.add(merge_positions[i](0), static_cast<int>(i));
+        }
+        merge_by_x.sort();
+        merge_with.assign(tracks.size(), -1);
+        std::vector<char> merged(tracks.size(), 0);
+        for (std::size_t i = 0; i < tracks.size(); ++i) {
+          if (track_to_meas[i] < 0 || merged[i]) continue;
+          const int k = mergePartner(static_cast<int>(i), ms[track_to_meas[i]], Rs[track_to_meas[i]], track_to_meas,
+                                     merged, merge_by_x, merge_positions);
+          if (k < 0) continue;
+          merge_with[i] = k;
+          merged[i] = merged[k] = 1;
+        }
+      }
       for (std::size_t i = 0; i < tracks.size(); ++i)
         if (track_to_meas[i] >= 0) {
           const Measurement& m = ms[track_to_meas[i]];
+          if (!merge_with.empty() && merge_with[i] >= 0) {
+            applyMergedHit(tracks[i], tracks[merge_with[i]], m, Rs[track_to_meas[i]], t_ns);
+            hit[i] = hit[merge_with[i]] = 1;
+            continue;
+          }
           if (ambiguousInPass(static_cast<int>(i), m.z_m, predicted, established_by_x)) {
             markSeen(tracks[i], m.sensor, t_ns);  // seen, not fused: it could be someone else's
             ++stats.pass_holds;

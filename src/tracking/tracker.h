@@ -90,6 +90,7 @@ struct TrackerStats {
   int64_t deleted = 0;
   int64_t duplicates_removed = 0;
   int64_t pass_holds = 0;          ///< detections not fused into a track in a close pass (AssociationOptions::pass_distance_m)
+  int64_t merged_updates = 0;      ///< detections fused as two people's merged blob (AssociationOptions::merge_distance_m)
   int64_t stale_batches = 0;       ///< batches older than the tracker's clock (applied at dt = 0)
   int64_t max_concurrent_confirmed = 0;
   int64_t static_support_lost = 0; ///< tracks deleted: their detections sat on static structure

@@ -60,7 +60,11 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     o.association.pass_distance_m = m->get("pass_distance_m", o.association.pass_distance_m);
     o.association.pass_min_relative_speed_mps =
         m->get("pass_min_relative_speed_mps", o.association.pass_min_relative_speed_mps);
+    o.association.merge_distance_m = m->get("merge_distance_m", o.association.merge_distance_m);
+    o.association.merge_sigma_m = m->get("merge_sigma_m", o.association.merge_sigma_m);
     m->finish();
+    nonNegative(o.association.merge_distance_m, "merge_distance_m", m->where());
+    nonNegative(o.association.merge_sigma_m, "merge_sigma_m", m->where());
     nonNegative(o.association.pass_distance_m, "pass_distance_m", m->where());
     nonNegative(o.association.pass_min_relative_speed_mps, "pass_min_relative_speed_mps", m->where());
     positive(o.association.gate_chi2, "gate_chi2", m->where());
@@ -157,6 +161,8 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  min_likelihood: " << o.association.min_likelihood << "\n"
     << "  pass_distance_m: " << o.association.pass_distance_m << "\n"
     << "  pass_min_relative_speed_mps: " << o.association.pass_min_relative_speed_mps << "\n"
+    << "  merge_distance_m: " << o.association.merge_distance_m << "\n"
+    << "  merge_sigma_m: " << o.association.merge_sigma_m << "\n"
     << "lifecycle:\n"
     << "  confirm_hits: " << l.confirm_hits << "\n"
     << "  confirm_min_age_s: " << l.confirm_min_age_s << "\n"

@@ -54,6 +54,19 @@ struct AssociationOptions {
   /// come out of the pass on their own courses (0 = off) [m].
   double pass_distance_m = 0.6;
   double pass_min_relative_speed_mps = 0.5;  ///< [m/s]
+  /// Merged detection (one blob for two people): a detection fused into an
+  /// established track i while another established track k, predicted closer
+  /// than this to i, got none from the same sensor although that sensor is not
+  /// told it is hidden (VisibilityOracle: not kOccluded). If the detection is
+  /// more likely the centroid of both people, z ~ N((p_i + p_k) / 2, S_m), than
+  /// person i alone, z ~ N(p_i, S_i), it updates both tracks jointly through
+  /// H = [I/2 0 I/2 0] (each track: z'_i = p_i + 2 nu, R'_i = P_k + 4 R_m):
+  /// their midpoint is measured, their separation stays predicted, so neither
+  /// velocity bends onto the other person's course (0 = off) [m].
+  double merge_distance_m = 0.0;
+  /// Added in quadrature to the detection's sigma for a merged one (the blob's
+  /// centroid is not exactly the midpoint: one person hides part of the other) [m].
+  double merge_sigma_m = 0.1;
 };
 
 /// tentative -> confirmed -> coasting -> deleted.
