@@ -640,6 +640,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     r.smoother_max_held = static_cast<int64_t>(smoother->maxHeld());
     r.smoother_dropped_hidden = smoother->droppedHidden();
     r.smoother_hidden_online = smoother->hiddenKeptOnline();
+    r.smoother_dropped_tail = smoother->droppedTail();
+    r.smoother_filled_births = smoother->birthsFilled();
   }
   progress.finish();
   if (csv) csv->close();
@@ -739,6 +741,8 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     << "  \"smoother_max_held\": " << r.smoother_max_held << ",\n"
     << "  \"smoother_dropped_hidden\": " << r.smoother_dropped_hidden << ",\n"
     << "  \"smoother_hidden_online\": " << r.smoother_hidden_online << ",\n"
+    << "  \"smoother_dropped_tail\": " << r.smoother_dropped_tail << ",\n"
+    << "  \"smoother_filled_births\": " << r.smoother_filled_births << ",\n"
     << "  \"duration_s\": " << r.duration_s << ",\n"
     << "  \"scans_per_s\": " << (r.wall_s > 0 ? r.scans / r.wall_s : 0.0) << ",\n"
     << "  \"max_on_static_s\": " << r.max_on_static_s << ",\n"

@@ -96,6 +96,8 @@ struct OfflineResult {
   int64_t smoother_max_held = 0;  ///< most updates the smoother held at once (0: --no-smooth)
   int64_t smoother_dropped_hidden = 0;  ///< occluded rows of tracks that ended unseen, left out
   int64_t smoother_hidden_online = 0;   ///< occluded rows whose smoothed place was seen through: online estimate kept
+  int64_t smoother_dropped_tail = 0;    ///< rows after the last detection of tracks that ended unseen, left out
+  int64_t smoother_filled_births = 0;   ///< rows added between a track's first detection and its confirmation
   double wall_s = 0;
   double duration_s = 0;       ///< first to last scan stamp
   double first_stamp_s = 0;

@@ -32,7 +32,37 @@ void FixedLagSmoother::flush() {
   if (repair_) repair_->flush();
 }
 
+void FixedLagSmoother::fillBirths() {
+  // A track's first occurrence in the held frames whose born_ns lies before
+  // it, within the held frames: the frames in between get its state
+  // propagated back (the held block always reaches lag_s before its newest
+  // frame, so a track confirmed in it has its tentative stretch held too).
+  std::map<int64_t, std::size_t> first;  // id -> first frame index
+  for (std::size_t f = 0; f < frames_.size(); ++f)
+    for (const TrackView& t : frames_[f].tracks) first.try_emplace(t.id, f);
+  for (const auto& [id, f0] : first) {
+    if (f0 == 0) continue;
+    const TrackView* t0 = nullptr;
+    for (const TrackView& t : frames_[f0].tracks)
+      if (t.id == id) t0 = &t;
+    if (t0->born_ns >= frames_[f0].stamp_ns || frames_[f0 - 1].stamp_ns < t0->born_ns) continue;
+    const TrackView seed = *t0;  // frames_[f].tracks grows below
+    for (std::size_t f = f0; f-- > 0 && frames_[f].stamp_ns >= seed.born_ns;) {
+      const double dt = static_cast<double>(frames_[f].stamp_ns - frames_[f0].stamp_ns) * 1e-9;  // < 0
+      TrackView v = seed;
+      v.state = TrackState::kConfirmed;
+      v.x = CvKalman::transition(dt) * seed.x;
+      v.P = seed.P + CvKalman::processNoise(-dt, motion_.accel_psd_m2ps3);
+      v.last_seen_ns = frames_[f].stamp_ns;
+      v.held = false;
+      frames_[f].tracks.push_back(v);
+      ++births_filled_;
+    }
+  }
+}
+
 void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
+  if (options_.fill_births) fillBirths();
   // Occurrences of each track in the held frames, oldest first.
   std::map<int64_t, std::vector<std::pair<std::size_t, std::size_t>>> chains;
   std::size_t release = 0;
@@ -57,6 +87,19 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
         if (f < release && frames_[f].tracks[k].state == TrackState::kOccluded &&
             frames_[f].tracks[k].last_seen_ns >= last_seen)
           drop[f][k] = 1;
+    }
+    // Published after the last detection of a track that ended unseen, not
+    // held as a standing person: predictions past someone who left.
+    if (options_.drop_unseen_tail && chain.back().first < newest) {
+      const int64_t last_seen = frames_[chain.back().first].tracks[chain.back().second].last_seen_ns;
+      for (const auto& [f, k] : chain) {
+        const TrackView& v = frames_[f].tracks[k];
+        if (f < release && !drop[f][k] && v.state == TrackState::kConfirmed && !v.held &&
+            frames_[f].stamp_ns > last_seen && v.last_seen_ns >= last_seen) {
+          drop[f][k] = 1;
+          ++tail_dropped_;
+        }
+      }
     }
     // Backwards from the newest occurrence (its filtered state).
     Vector4d xs = frames_[chain.back().first].tracks[chain.back().second].x;
@@ -92,7 +135,7 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
     for (std::size_t k = 0; k < out[f].size(); ++k)
       if (!drop[f][k]) out[f][n++] = out[f][k];
     out[f].resize(n);
-    dropped_ += static_cast<int64_t>(drop[f].size() - n);
+    dropped_ += static_cast<int64_t>(drop[f].size() - n);  // both rules; tail_dropped_ counts the second
     sink_(frames_[f].stamp_ns, frames_[f].update_seq, out[f]);
   }
   frames_.erase(frames_.begin(), frames_.begin() + static_cast<std::ptrdiff_t>(release));

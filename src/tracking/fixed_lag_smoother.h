@@ -62,7 +62,7 @@ class FixedLagSmoother {
   /// The swap repair stage (null without SmoothingOptions::swap_repair).
   const IdentityRepair* repair() const { return repair_.get(); }
   /// Occluded rows left out (SmoothingOptions::drop_unresolved_hidden).
-  int64_t droppedHidden() const { return dropped_; }
+  int64_t droppedHidden() const { return dropped_ - tail_dropped_; }
   /// True when the sensors' scans at stamp_ns saw the site point p_site
   /// [m] through: nothing in front of it, no return on it.
   using SeenThrough = std::function<bool(int64_t stamp_ns, const Eigen::Vector2d& p_site)>;
@@ -70,6 +70,10 @@ class FixedLagSmoother {
   void setHiddenCheck(SeenThrough check) { seen_through_ = std::move(check); }
   /// Occluded rows that kept the online estimate (setHiddenCheck).
   int64_t hiddenKeptOnline() const { return kept_online_; }
+  /// Rows after a track's last detection left out (SmoothingOptions::drop_unseen_tail).
+  int64_t droppedTail() const { return tail_dropped_; }
+  /// Rows added before confirmations (SmoothingOptions::fill_births).
+  int64_t birthsFilled() const { return births_filled_; }
 
  private:
   struct Frame {
@@ -79,6 +83,8 @@ class FixedLagSmoother {
   };
   /// RTS backwards over frames_, then releases frames older than `until_ns`.
   void smoothAndRelease(int64_t until_ns);
+  /// SmoothingOptions::fill_births over the held frames.
+  void fillBirths();
 
   SmoothingOptions options_;
   MotionOptions motion_;
@@ -89,6 +95,8 @@ class FixedLagSmoother {
   int64_t dropped_ = 0;
   SeenThrough seen_through_;
   int64_t kept_online_ = 0;
+  int64_t births_filled_ = 0;
+  int64_t tail_dropped_ = 0;
 };
 
 }  // namespace laflector::tracking

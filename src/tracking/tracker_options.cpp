@@ -118,6 +118,8 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
   if (auto m = root.map("smoothing")) {
     o.smoothing.lag_s = m->get("lag_s", o.smoothing.lag_s);
     o.smoothing.drop_unresolved_hidden = m->get("drop_unresolved_hidden", o.smoothing.drop_unresolved_hidden);
+    o.smoothing.drop_unseen_tail = m->get("drop_unseen_tail", o.smoothing.drop_unseen_tail);
+    o.smoothing.fill_births = m->get("fill_births", o.smoothing.fill_births);
     auto& sm = o.smoothing;
     sm.swap_repair = m->get("swap_repair", sm.swap_repair);
     sm.swap_distance_m = m->get("swap_distance_m", sm.swap_distance_m);
@@ -189,6 +191,8 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "smoothing:\n"
     << "  lag_s: " << o.smoothing.lag_s << "\n"
     << "  drop_unresolved_hidden: " << (o.smoothing.drop_unresolved_hidden ? "true" : "false") << "\n"
+    << "  drop_unseen_tail: " << (o.smoothing.drop_unseen_tail ? "true" : "false") << "\n"
+    << "  fill_births: " << (o.smoothing.fill_births ? "true" : "false") << "\n"
     << "  swap_repair: " << (o.smoothing.swap_repair ? "true" : "false") << "\n"
     << "  swap_distance_m: " << o.smoothing.swap_distance_m << "\n"
     << "  swap_max_encounter_s: " << o.smoothing.swap_max_encounter_s << "\n"

@@ -145,6 +145,16 @@ struct SmoothingOptions {
   /// Leave out the occluded rows of a track that ended before it was seen
   /// again (live cannot know; a recording can).
   bool drop_unresolved_hidden = true;
+  /// Leave out the rows a track was published after its last detection when
+  /// it ended without another one (and was not held as a standing person in
+  /// them): the coast_after_s of predictions past someone who left (live
+  /// cannot know; a recording can).
+  bool drop_unseen_tail = true;
+  /// Publish a confirmed track from its first detection (born_ns) instead of
+  /// from its confirmation: the rows in between, held by the smoother, get the
+  /// track's first published state propagated back under constant velocity
+  /// (the confirmation's delay is a live necessity, not a recording's).
+  bool fill_births = true;
   /// Swap repair after the smoother (tracking/identity_repair.h): two tracks
   /// that exchanged people in a close encounter get their identities back
   /// when the motion before and after says so.

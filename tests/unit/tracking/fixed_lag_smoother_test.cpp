@@ -1,8 +1,9 @@
 #include "tracking/fixed_lag_smoother.h"
 
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
 
 namespace laflector::tracking {
 namespace {
@@ -72,6 +73,7 @@ TEST(FixedLagSmootherTest, HiddenRowsOfATrackThatEndsUnseenAreLeftOut) {
     SmoothingOptions so;
     so.lag_s = 1.0;
     so.drop_unresolved_hidden = drop;
+    so.drop_unseen_tail = false;  // its rows 20-22 (confirmed, unseen): the next test
     int64_t occluded_out = 0, rows = 0;
     FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t, int64_t, const std::vector<TrackView>& v) {
       for (const auto& t : v) {
@@ -134,6 +136,88 @@ TEST(FixedLagSmootherTest, HiddenRowsInAPlaceSeenThroughKeepTheOnlineEstimate) {
   EXPECT_EQ(online, sm.hiddenKeptOnline());
   EXPECT_GT(online, 0);
   EXPECT_GT(smoothed, 0);
+}
+
+// A person who walked out: the track is published for coast_after_s past
+// its last detection, then coasts unpublished until deleted. Offline, the
+// rows after the last detection of a track that ended unseen are left out,
+// unless the track was held there as a standing person (a beam ended on it).
+TEST(FixedLagSmootherTest, RowsAfterTheLastDetectionOfATrackThatEndedAreLeftOut) {
+  auto run = [](bool drop, bool held) {
+    SmoothingOptions so;
+    so.lag_s = 1.0;
+    so.drop_unseen_tail = drop;
+    std::vector<int> confirmed_ks;
+    FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t t, int64_t, const std::vector<TrackView>& v) {
+      for (const auto& u : v)
+        if (u.state == TrackState::kConfirmed) confirmed_ks.push_back(static_cast<int>(t / (100 * kMs)));
+    });
+    for (int k = 0; k < 60; ++k) {
+      std::vector<TrackView> tracks;
+      if (k < 30) {  // seen until k = 19, published until 22, coasting until deleted at k = 30
+        TrackView v;
+        v.id = 3;
+        v.x(0) = 0.1 * std::min(k, 19);
+        v.last_seen_ns = std::min(k, 19) * 100 * kMs;
+        v.state = k <= 22 ? TrackState::kConfirmed : TrackState::kCoasting;
+        v.held = held && k > 19;
+        tracks.push_back(v);
+      }
+      sm.push(k * 100 * kMs, k, tracks);
+    }
+    sm.flush();
+    EXPECT_EQ(sm.droppedTail(), drop && !held ? 3 : 0);
+    EXPECT_EQ(sm.droppedHidden(), 0);
+    return confirmed_ks;
+  };
+  std::vector<int> seen(20), published(23);
+  for (int k = 0; k < 23; ++k) (k < 20 ? seen[k] : published[k]) = k;
+  for (int k = 0; k < 20; ++k) published[k] = k;
+  EXPECT_EQ(run(true, false), seen);
+  EXPECT_EQ(run(false, false), published);
+  EXPECT_EQ(run(true, true), published);  // held: a standing person the detector lost
+}
+
+// A track is confirmed a few updates after its first detection (live must
+// wait for the hits); offline, its rows start at the first detection, on its
+// first published state propagated back under constant velocity.
+TEST(FixedLagSmootherTest, ATrackIsPublishedFromItsFirstDetection) {
+  auto run = [](bool fill) {
+    SmoothingOptions so;
+    so.lag_s = 1.0;
+    so.fill_births = fill;
+    std::map<int, double> x_at;
+    FixedLagSmoother sm(so, MotionOptions{}, [&](int64_t t, int64_t, const std::vector<TrackView>& v) {
+      for (const auto& u : v) {
+        EXPECT_EQ(u.state, TrackState::kConfirmed);
+        x_at[static_cast<int>(t / (100 * kMs))] = u.x(0);
+      }
+    });
+    for (int k = 0; k < 40; ++k) {
+      std::vector<TrackView> tracks;
+      if (k >= 13) {  // born at k = 10 (first detection), confirmed at k = 13, walking 1 m/s along x
+        TrackView v;
+        v.id = 5;
+        v.born_ns = 10 * 100 * kMs;
+        v.last_seen_ns = k * 100 * kMs;
+        v.x << 0.1 * k, 0.0, 1.0, 0.0;
+        v.P = Matrix4d::Identity() * 1e-4;
+        v.state = TrackState::kConfirmed;
+        tracks.push_back(v);
+      }
+      sm.push(k * 100 * kMs, k, tracks);
+    }
+    sm.flush();
+    EXPECT_EQ(sm.birthsFilled(), fill ? 3 : 0);
+    return x_at;
+  };
+  const auto filled = run(true);
+  ASSERT_EQ(filled.size(), 30u);
+  EXPECT_EQ(filled.begin()->first, 10);
+  for (const auto& [k, x] : filled) EXPECT_NEAR(x, 0.1 * k, 1e-6) << k;
+  const auto as_tracked = run(false);
+  ASSERT_EQ(as_tracked.size(), 27u);
+  EXPECT_EQ(as_tracked.begin()->first, 13);
 }
 
 TEST(FixedLagSmootherTest, HoldsAtMostTwiceTheLagWhateverTheLength) {
