@@ -12,3 +12,10 @@ lifecycle:
 association:
   pass_distance_m: 0.0
   merge_distance_m: 0.6
+# Offline: a track is published from its first detection and not past its
+# last one when it ended unseen (off by default: on the real recordings the
+# back-filled births cost populated_2's view check 0.170 -> 0.174 of people
+# without a return; on the trajectories MOTA 0.944/0.923/0.950 -> 0.984/0.983/0.990).
+smoothing:
+  drop_unseen_tail: true
+  fill_births: true

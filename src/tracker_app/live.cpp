@@ -195,6 +195,8 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   oo.reorder_window_s = o.reorder_window_s;
   PipelineOptions popt = loadPipelineOptions(oo);
   popt.moving_platform = site.platform && site.platform->moves();
+  // As offline (offline.cpp): the merged-blob model judges site-frame motion.
+  if (popt.moving_platform) popt.tracker.association.merge_distance_m = 0.0;
   TrackerPipeline pipe(site, popt);
   if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   lcm::LCM lcm(o.lcm_url);

@@ -427,6 +427,12 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       popt.tracker.smoothing.swap_repair = false;
       mount_notes.push_back("swap repair off: the sensors move, and the site-frame motion it judges is only as good as the ego-motion");
     }
+    // The merged-blob model (association.merge_distance_m) likewise: robot run 2
+    // MOTA 0.951 -> 0.932 and one false track with it.
+    if (popt.moving_platform && popt.tracker.association.merge_distance_m > 0.0) {
+      popt.tracker.association.merge_distance_m = 0.0;
+      mount_notes.push_back("merged-blob association off: the sensors move");
+    }
   } else if (!o.platform_poses_csv.empty()) {
     throw ConfigError("--platform-poses-csv: the site declares no platform (site key 'platform:')");
   }

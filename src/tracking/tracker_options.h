@@ -149,12 +149,12 @@ struct SmoothingOptions {
   /// it ended without another one (and was not held as a standing person in
   /// them): the coast_after_s of predictions past someone who left (live
   /// cannot know; a recording can).
-  bool drop_unseen_tail = true;
+  bool drop_unseen_tail = false;
   /// Publish a confirmed track from its first detection (born_ns) instead of
   /// from its confirmation: the rows in between, held by the smoother, get the
   /// track's first published state propagated back under constant velocity
   /// (the confirmation's delay is a live necessity, not a recording's).
-  bool fill_births = true;
+  bool fill_births = false;
   /// Swap repair after the smoother (tracking/identity_repair.h): two tracks
   /// that exchanged people in a close encounter get their identities back
   /// when the motion before and after says so.

@@ -3,7 +3,11 @@
 // statistics, --threads, several --inputs) must not change a single track.
 // The digests below were recorded with the code before that work (main at
 // 480a24a); a change of the tracking itself changes them too: say so in the
-// commit and record the new values.
+// commit and record the new values. Session 6 (crowd2): the demo scene's
+// CSV and summary (maps/tracker_sim.yaml: merged-blob association, births
+// from the first detection, no rows past the last one) and every summary (two
+// new fields, smoother_dropped_tail / smoother_filled_births); the real
+// recording's CSV is unchanged.
 #include <cstdint>
 #include <filesystem>
 #include <fstream>

@@ -70,13 +70,16 @@ struct Floor {
 
 TEST(TrajectoryScores, TodaysLevelsAreFloorsRaiseThemToTheIssue13Targets) {
   const Floor floors[] = {
-      {"eth_seq_eth", "", 0.93, 0.84, 0, 0.0},
-      {"eth_seq_hotel", "", 0.92, 0.86, 0, 0.0},
-      {"ucy_zara01", "", 0.94, 0.88, 0, 0.0},
+      // Measured (session 6, merged-blob association + births from the first
+      // detection + no rows past the last one): 0.984 / 0.890, 0.983 / 0.904,
+      // 0.990 / 0.950, the stretch 0.995 / 0.983 (standing min 1.0), groups 1 / 1.
+      {"eth_seq_eth", "", 0.98, 0.88, 0, 0.0},
+      {"eth_seq_hotel", "", 0.98, 0.90, 0, 0.0},
+      {"ucy_zara01", "", 0.98, 0.94, 0, 0.0},
       // 18.4 s of seq_hotel in which people 361, 369 and 371 stand throughout.
-      {"eth_seq_hotel", "--window 644.84,18.4", 0.93, 0.95, 3, 0.95},
+      {"eth_seq_hotel", "--window 644.84,18.4", 0.99, 0.97, 3, 0.99},
       // Three groups stand talking for minutes, one of them from the first scan to the last.
-      {"", "--scenario groups --run 1", 0.99, 0.99, 3, 0.95},
+      {"", "--scenario groups --run 1", 0.99, 0.99, 3, 0.99},
   };
   const std::string tmp = testing::makeTempDir("trajectory_scores");
   int k = 0;
