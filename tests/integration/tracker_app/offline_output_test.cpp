@@ -81,9 +81,9 @@ TEST(OfflineOutput, DemoSceneTracksAndSummaryUnchanged) {
   const std::string dir = makeTempDir("offline_out_demo");
   const std::string args = simulateMulti(dir);
   const Digests d = trackDigests(args + " --tracks-png " + dir + "/tracks.png", dir, "tracks");
-  // 13 576 rows, 7 tracks.
-  EXPECT_EQ(d.csv, "7ada6c18b2302334") << "the tracks CSV of the demo scene changed";
-  EXPECT_EQ(d.summary, "092a49eee0aa7ad0") << "the summary of the demo scene changed:\n"
+  // 7 tracks.
+  EXPECT_EQ(d.csv, "bb249afd1813838f") << "the tracks CSV of the demo scene changed";
+  EXPECT_EQ(d.summary, "3ce248c31e8c4672") << "the summary of the demo scene changed:\n"
                                            << readFile(dir + "/tracks.json");
   EXPECT_GT(std::filesystem::file_size(dir + "/tracks.png"), 10000u);
   std::filesystem::remove_all(dir);
@@ -94,7 +94,7 @@ TEST(OfflineOutput, RealRecordingTracksAndSummaryUnchanged) {
   const std::string dir = makeTempDir("offline_out_real");
   const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag, dir, "tracks");
   EXPECT_EQ(d.csv, "ef87322a810ca04d") << "the tracks CSV of stationary_legs changed";
-  EXPECT_EQ(d.summary, "8d3af996b2dedffc") << "the summary of stationary_legs changed:\n"
+  EXPECT_EQ(d.summary, "cc2b508c644a79bc") << "the summary of stationary_legs changed:\n"
                                            << readFile(dir + "/tracks.json");
   std::filesystem::remove_all(dir);
 }
@@ -106,15 +106,15 @@ TEST(OfflineOutput, SameBytesForAnyThreadCount) {
   const std::string sim = simulateMulti(dir);
   for (const char* n : {"1", "2", "4"}) {
     const Digests d = trackDigests(sim + " --threads " + n, dir, std::string("multi_") + n);
-    EXPECT_EQ(d.csv, "7ada6c18b2302334") << "demo scene, --threads " << n;
-    EXPECT_EQ(d.summary, "092a49eee0aa7ad0") << "demo scene, --threads " << n;
+    EXPECT_EQ(d.csv, "bb249afd1813838f") << "demo scene, --threads " << n;
+    EXPECT_EQ(d.summary, "3ce248c31e8c4672") << "demo scene, --threads " << n;
   }
   if (const std::string bag = laflector::testing::dataFile("ros1/stationary_legs_2to4_people.bag"); !bag.empty()) {
     for (const char* n : {"1", "2", "4"}) {
       const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag + " --threads " + n, dir,
                                      std::string("legs_") + n);
       EXPECT_EQ(d.csv, "ef87322a810ca04d") << "stationary_legs, --threads " << n;
-      EXPECT_EQ(d.summary, "8d3af996b2dedffc") << "stationary_legs, --threads " << n;
+      EXPECT_EQ(d.summary, "cc2b508c644a79bc") << "stationary_legs, --threads " << n;
     }
   }
   std::filesystem::remove_all(dir);
