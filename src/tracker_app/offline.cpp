@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "common/bounded_queue.h"
 #include "common/error.h"
@@ -679,8 +680,14 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   r.first_stamp_s = nsToSeconds(first_ns);
   for (std::size_t i = 0; i < site.sensors.size(); ++i) {
     const auto& c = pipe.counters()[i];
-    r.sensors.push_back({site.sensors[i].name, fed_topic[i], c.scans, c.detections, c.dropped});
-    r.sensors.back().reference = pipe.referencePath(static_cast<int>(i));
+    SensorSummary summary;
+    summary.name = site.sensors[i].name;
+    summary.topic = fed_topic[i];
+    summary.scans = c.scans;
+    summary.detections = c.detections;
+    summary.dropped = c.dropped;
+    summary.reference = pipe.referencePath(static_cast<int>(i));
+    r.sensors.push_back(std::move(summary));
     r.scans += c.scans;
     if (const BumpGuard* g = pipe.bumpGuard()) {
       SensorSummary& x = r.sensors.back();
