@@ -27,6 +27,10 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# A binary records only the shared libraries it calls (Debian's linker
+# records every one on the command line): each costs start-up time.
+add_link_options(-Wl,--as-needed)
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 # Install layout: apps in bin/, shipped data in share/laflector/ (common/data_path.h).
 include(GNUInstallDirs)
@@ -55,6 +59,10 @@ endif()
 if(LAFLECTOR_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Any executable may load liblaflector_mrpt.so at run time (src/mrpt_module):
+# building one builds the module.
+laflector_depend_on_mrpt_module(${PROJECT_SOURCE_DIR})
 
 # cmake --install, systemd units, CPack (.deb).
 include(LaflectorInstall)

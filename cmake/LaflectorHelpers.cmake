@@ -69,3 +69,23 @@ function(laflector_add_subdirectories)
     endif()
   endforeach()
 endfunction()
+
+# Makes every executable under `dir` (recursively) depend on the MRPT module
+# (src/mrpt_module), which apps load at run time and so do not link. The
+# fuzz targets (fuzz/) read no rawlog and are left alone.
+function(laflector_depend_on_mrpt_module dir)
+  if(NOT TARGET laflector_mrpt OR dir STREQUAL "${PROJECT_SOURCE_DIR}/fuzz")
+    return()
+  endif()
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      add_dependencies(${t} laflector_mrpt)
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d ${subdirs})
+    laflector_depend_on_mrpt_module(${d})
+  endforeach()
+endfunction()

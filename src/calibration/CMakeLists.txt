@@ -6,4 +6,4 @@ laflector_add_library(calibration
 laflector_add_library(calibration_job
   SOURCES map_io.cpp calibrate_job.cpp
   DEPS laflector::calibration laflector::site laflector::sensors laflector::lcm_types
-       opencv_core opencv_imgproc opencv_imgcodecs mrpt::maps nlohmann_json::nlohmann_json)
+       laflector::mrpt_client opencv_core opencv_imgproc nlohmann_json::nlohmann_json)

@@ -6,15 +6,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/maps/COccupancyGridMap2D.h>
-#include <mrpt/serialization/CArchive.h>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_ flags only: the codecs are mrpt_module's
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::calibration {
 namespace fs = std::filesystem;
@@ -35,7 +33,7 @@ FloorPlan loadFloorPlan(const std::string& yaml_path) {
   if (!(plan.resolution_m > 0)) throw ConfigError(yaml_path + ": 'resolution' must be positive");
   fs::path img_path = image;
   if (img_path.is_relative()) img_path = fs::path(yaml_path).parent_path() / img_path;
-  const cv::Mat img = cv::imread(img_path.string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat img = mrpt_module::readImage(img_path.string(), cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw InputError(yaml_path + ": cannot read image '" + img_path.string() + "'");
   const Pose2 T_site_map(origin[0], origin[1], origin[2]);
   for (int r = 0; r < img.rows; ++r) {
@@ -102,25 +100,26 @@ FusedMapFiles writeFusedMap(const std::vector<const StaticEnvironment*>& envs, c
       img.at<uint8_t>(H - 1 - r, c) = v == 2 ? 0 : v == 1 ? 254 : 205;
     }
   }
-  if (!cv::imwrite(files.png, img)) throw InputError("cannot write " + files.png);
+  if (!mrpt_module::writeImage(files.png, img)) throw InputError("cannot write " + files.png);
   std::ofstream y(files.yaml);
   y << "image: map.png\nresolution: " << res << "\norigin: [" << lo.x() << ", " << lo.y()
     << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   if (!y) throw InputError("cannot write " + files.yaml);
 
   // The same grid for MRPT (cell value = probability of being free).
-  mrpt::maps::COccupancyGridMap2D grid(static_cast<float>(lo.x()), static_cast<float>(lo.x() + W * res),
-                                       static_cast<float>(lo.y()), static_cast<float>(lo.y() + H * res),
-                                       static_cast<float>(res));
-  for (int r = 0; r < H && r < static_cast<int>(grid.getSizeY()); ++r) {
-    for (int c = 0; c < W && c < static_cast<int>(grid.getSizeX()); ++c) {
+  const mrpt_module::GridmapSpec spec{static_cast<float>(lo.x()), static_cast<float>(lo.x() + W * res),
+                                     static_cast<float>(lo.y()), static_cast<float>(lo.y() + H * res),
+                                     static_cast<float>(res)};
+  std::vector<mrpt_module::GridmapCell> grid_cells;
+  grid_cells.reserve(static_cast<std::size_t>(W) * H);
+  for (int r = 0; r < H; ++r) {
+    for (int c = 0; c < W; ++c) {
       const uint8_t v = cells[static_cast<std::size_t>(r) * W + c];
-      grid.setCell(c, r, v == 2 ? 0.0f : v == 1 ? 1.0f : 0.5f);
+      grid_cells.push_back({static_cast<double>(c), static_cast<double>(r), v == 2 ? 0.0f : v == 1 ? 1.0f : 0.5f});
     }
   }
-  mrpt::io::CFileGZOutputStream f(files.gridmap);
-  auto arch = mrpt::serialization::archiveFrom(f);
-  arch << grid;
+  if (!mrpt_module::api().save_gridmap_cells(files.gridmap, spec, grid_cells, false))
+    throw InputError("cannot write " + files.gridmap);
   return files;
 }
 
@@ -216,7 +215,7 @@ void writeOverlayPng(const std::vector<const StaticEnvironment*>& envs, const st
   }
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
-  if (!cv::imwrite(path, img)) throw InputError("cannot write " + path);
+  if (!mrpt_module::writeImage(path, img)) throw InputError("cannot write " + path);
 }
 
 }  // namespace laflector::calibration

@@ -4,17 +4,17 @@
 #include <cmath>
 #include <limits>
 
-#include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/maps/COccupancyGridMap2D.h>
-#include <mrpt/serialization/CArchive.h>
+#include <vector>
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
 #include "mapping/grid_ray.h"
+#include "mapping/log_odds_grid.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::mapping {
 
-using Grid = mrpt::maps::COccupancyGridMap2D;
+using Grid = LogOddsGrid;
 using Cell = Grid::cellType;
 
 EvidenceGridOptions EvidenceGridOptions::fromMap(StrictMap& m) {
@@ -321,10 +321,8 @@ int64_t EvidenceGrid::staticCells() const {
 
 void EvidenceGrid::saveGridmap(const std::string& path) const {
   if (empty()) throw InputError(path + ": the evidence grid is empty (no scan inserted)");
-  mrpt::io::CFileGZOutputStream f;
-  if (!f.open(path)) throw InputError(path + ": cannot create the evidence grid file");
-  auto arch = mrpt::serialization::archiveFrom(f);
-  arch << impl_->grid;
+  if (!mrpt_module::api().save_gridmap_raw(path, impl_->grid.spec(), impl_->grid.getRawMap()))
+    throw InputError(path + ": cannot create the evidence grid file");
 }
 
 std::vector<uint8_t> EvidenceGrid::toGrey() const {

@@ -6,15 +6,13 @@
 #include <fstream>
 #include <limits>
 
-#include <mrpt/io/CFileGZInputStream.h>
-#include <mrpt/io/CFileGZOutputStream.h>
-#include <mrpt/maps/COccupancyGridMap2D.h>
-#include <mrpt/serialization/CArchive.h>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_ flags only: the codecs are mrpt_module's
 
 #include "common/error.h"
 #include "common/strict_yaml.h"
 #include "mapping/grid_ray.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::mapping {
 
@@ -50,34 +48,37 @@ struct StaticMap::Impl {
     traverseGrid(x_min, y_min, res, nx, ny, a, b, std::forward<Fn>(fn));
   }
 
-  void toMrpt(mrpt::maps::COccupancyGridMap2D& g) const {
-    g.setSize(static_cast<float>(x_min), static_cast<float>(x_min + nx * res), static_cast<float>(y_min),
-              static_cast<float>(y_min + ny * res), static_cast<float>(res), 0.5f);
+  /// The MRPT grid of this map (mrpt_module: setSize to the bounds, then
+  /// setCell at every known cell's centre).
+  void toMrpt(mrpt_module::GridmapSpec& spec, std::vector<mrpt_module::GridmapCell>& out) const {
+    spec = {static_cast<float>(x_min), static_cast<float>(x_min + nx * res), static_cast<float>(y_min),
+            static_cast<float>(y_min + ny * res), static_cast<float>(res)};
     for (int cy = 0; cy < ny; ++cy) {
       for (int cx = 0; cx < nx; ++cx) {
         const CellState s = at(cx, cy);
         if (s == CellState::kUnknown) continue;
         const Eigen::Vector2d c = centre(cx, cy);
-        g.setCell(g.x2idx(c.x()), g.y2idx(c.y()), s == CellState::kFree ? 1.0f : 0.0f);
+        out.push_back({c.x(), c.y(), s == CellState::kFree ? 1.0f : 0.0f});
       }
     }
   }
-  void fromMrpt(const mrpt::maps::COccupancyGridMap2D& g, const StaticMapOptions& o) {
+  void fromMrpt(const mrpt_module::GridmapData& g, const StaticMapOptions& o) {
     options = o;
-    res = g.getResolution();
+    res = g.res;
     options.resolution_m = res;
-    x_min = g.getXMin();
-    y_min = g.getYMin();
-    nx = static_cast<int>(g.getSizeX());
-    ny = static_cast<int>(g.getSizeY());
+    x_min = g.x_min;
+    y_min = g.y_min;
+    nx = static_cast<int>(g.size_x);
+    ny = static_cast<int>(g.size_y);
     cells.assign(static_cast<std::size_t>(nx) * ny, 0);
     for (int cy = 0; cy < ny; ++cy) {
       for (int cx = 0; cx < nx; ++cx) {
-        const double p_occ = 1.0 - g.getCell(cx, cy);
+        const std::size_t k = static_cast<std::size_t>(cy) * nx + cx;
+        const double p_occ = 1.0 - g.p_free[k];
         CellState s = CellState::kUnknown;
         if (p_occ > o.occupied_thresh) s = CellState::kOccupied;
         else if (p_occ < o.free_thresh) s = CellState::kFree;
-        cells[static_cast<std::size_t>(cy) * nx + cx] = static_cast<uint8_t>(s);
+        cells[k] = static_cast<uint8_t>(s);
       }
     }
   }
@@ -284,22 +285,17 @@ std::vector<uint8_t> StaticMap::toGrey() const {
 }
 
 void StaticMap::saveGridmap(const std::string& path) const {
-  mrpt::maps::COccupancyGridMap2D grid;
-  impl_->toMrpt(grid);
-  mrpt::io::CFileGZOutputStream f;
-  if (!f.open(path)) throw Error("cannot write " + path);
-  auto arch = mrpt::serialization::archiveFrom(f);
-  arch << grid;
+  mrpt_module::GridmapSpec spec;
+  std::vector<mrpt_module::GridmapCell> cells;
+  impl_->toMrpt(spec, cells);
+  if (!mrpt_module::api().save_gridmap_cells(path, spec, cells, true)) throw Error("cannot write " + path);
 }
 
 StaticMap StaticMap::loadGridmap(const std::string& path, const StaticMapOptions& o) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
-  mrpt::maps::COccupancyGridMap2D grid;
+  mrpt_module::GridmapData grid;
   try {
-    mrpt::io::CFileGZInputStream f;
-    if (!f.open(path)) throw InputError(path + ": cannot open");
-    auto arch = mrpt::serialization::archiveFrom(f);
-    arch >> grid;
+    grid = mrpt_module::api().load_gridmap(path);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -316,7 +312,7 @@ void StaticMap::saveRosMap(const std::string& yaml_path, const std::string& imag
   const std::string image_path = (dir / image_name).string();
   std::vector<uint8_t> grey = toGrey();
   const cv::Mat img(g.ny, g.nx, CV_8UC1, grey.data());
-  if (!cv::imwrite(image_path, img)) throw Error("cannot write " + image_path);
+  if (!mrpt_module::writeImage(image_path, img)) throw Error("cannot write " + image_path);
   std::ofstream f(yaml_path);
   f.precision(10);
   f << "image: " << image_name << "\n"
@@ -345,7 +341,7 @@ StaticMap StaticMap::loadRosMap(const std::string& yaml_path, const StaticMapOpt
   if (mode != "trinary") throw ConfigError(yaml_path + ": only mode 'trinary' is supported");
   std::filesystem::path ip(image);
   if (ip.is_relative()) ip = std::filesystem::path(yaml_path).parent_path() / ip;
-  const cv::Mat img = cv::imread(ip.string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat img = mrpt_module::readImage(ip.string(), cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw InputError(yaml_path + ": cannot read image " + ip.string());
   opts.resolution_m = res;
   StaticMap m;

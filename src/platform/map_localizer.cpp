@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <optional>
 
-#include <mrpt/maps/CSimplePointsMap.h>
-#include <mrpt/poses/CPose2D.h>
-#include <mrpt/poses/CPosePDF.h>
-#include <mrpt/slam/CICP.h>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/time.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::platform {
 
@@ -21,6 +19,16 @@ double threadCpuMs() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
+/// x, y of each point as floats (as CSimplePointsMap keeps them).
+std::vector<float> toFloats(const std::vector<Eigen::Vector2d>& pts) {
+  std::vector<float> xy;
+  xy.reserve(2 * pts.size());
+  for (const auto& p : pts) {
+    xy.push_back(static_cast<float>(p.x()));
+    xy.push_back(static_cast<float>(p.y()));
+  }
+  return xy;
+}
 }  // namespace
 
 struct MapLocalizationProvider::Impl {
@@ -28,8 +36,8 @@ struct MapLocalizationProvider::Impl {
   int nx = 0, ny = 0;
   cv::Mat dist;                              ///< CV_32F, metres to the nearest occupied cell; row = cy
   std::vector<Eigen::Vector2d> free_cells;   ///< candidate positions of the global search
-  mrpt::maps::CSimplePointsMap map_points;   ///< occupied cell centres
-  mrpt::slam::CICP icp;
+  mrpt_module::PointMap map_points;          ///< occupied cell centres
+  std::optional<mrpt_module::Icp> icp;
 
   float distanceAt(double x, double y) const {
     const int cx = static_cast<int>(std::floor((x - x_min) / res));
@@ -55,14 +63,15 @@ MapLocalizationProvider::MapLocalizationProvider(const mapping::StaticMap& map, 
   m.nx = map.sizeX();
   m.ny = map.sizeY();
   cv::Mat src(m.ny, m.nx, CV_8U, cv::Scalar(255));
+  std::vector<float> occupied_xy;
   for (int cy = 0; cy < m.ny; ++cy)
     for (int cx = 0; cx < m.nx; ++cx)
       if (map.cell(cx, cy) == mapping::CellState::kOccupied) {
         src.at<uint8_t>(cy, cx) = 0;
-        m.map_points.insertPointFast(static_cast<float>(m.x_min + (cx + 0.5) * m.res),
-                                     static_cast<float>(m.y_min + (cy + 0.5) * m.res), 0.0f);
+        occupied_xy.push_back(static_cast<float>(m.x_min + (cx + 0.5) * m.res));
+        occupied_xy.push_back(static_cast<float>(m.y_min + (cy + 0.5) * m.res));
       }
-  m.map_points.mark_as_modified();
+  m.map_points.assign(occupied_xy);
   cv::distanceTransform(src, m.dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   m.dist *= m.res;
   const bool has_free = map.count(mapping::CellState::kFree) > 0;
@@ -73,13 +82,14 @@ MapLocalizationProvider::MapLocalizationProvider(const mapping::StaticMap& map, 
       if (ok && m.dist.at<float>(cy, cx) > 0.15f)
         m.free_cells.emplace_back(m.x_min + (cx + 0.5) * m.res, m.y_min + (cy + 0.5) * m.res);
     }
-  auto& o = m.icp.options;
-  o.maxIterations = 60;
-  o.thresholdDist = options_.icp_threshold_m;
-  o.thresholdAng = 0.0;
-  o.smallestThresholdDist = 0.03;
+  mrpt_module::IcpOptions o;
+  o.max_iterations = 60;
+  o.threshold_dist = options_.icp_threshold_m;
+  o.threshold_ang = 0.0;
+  o.smallest_threshold_dist = 0.03;
   o.skip_cov_calculation = true;
   o.corresponding_points_decimation = 1;
+  m.icp.emplace(o);
 }
 
 MapLocalizationProvider::~MapLocalizationProvider() = default;
@@ -135,14 +145,12 @@ std::pair<geometry::Pose2, double> MapLocalizationProvider::globalSearch(const s
     }
   }
   // The best candidates refined by ICP against the map; the best quality wins.
-  mrpt::maps::CSimplePointsMap cur;
-  for (const auto& p : pts_in) cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
-  cur.mark_as_modified();
+  mrpt_module::PointMap cur;
+  cur.assign(toFloats(pts_in));
   std::pair<geometry::Pose2, double> out{geometry::Pose2(), -1.0};
   for (const auto& c : best) {
-    const auto pdf = impl_->icp.Align(&impl_->map_points, &cur, mrpt::poses::CPose2D(c.pose.x, c.pose.y, c.pose.yaw));
-    const mrpt::poses::CPose2D e = pdf->getMeanVal();
-    const geometry::Pose2 est(e.x(), e.y(), e.phi());
+    const mrpt_module::IcpResult e = impl_->icp->align(impl_->map_points, cur, c.pose.x, c.pose.y, c.pose.yaw, false);
+    const geometry::Pose2 est(e.x, e.y, e.phi);
     const double q = quality(pts_in, est);
     if (q > out.second) out = {est, q};
   }
@@ -187,12 +195,10 @@ void MapLocalizationProvider::addScan(int sensor, const sensors::Scan& scan, con
   double q = prior ? quality(pts, pose) : 0.0;
   bool good = false;
   if (prior && pts.size() >= 20) {
-    mrpt::maps::CSimplePointsMap cur;
-    for (const auto& p : pts) cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
-    cur.mark_as_modified();
-    const auto pdf = impl_->icp.Align(&impl_->map_points, &cur, mrpt::poses::CPose2D(prior->x, prior->y, prior->yaw));
-    const mrpt::poses::CPose2D e = pdf->getMeanVal();
-    const geometry::Pose2 est(e.x(), e.y(), e.phi());
+    mrpt_module::PointMap cur;
+    cur.assign(toFloats(pts));
+    const mrpt_module::IcpResult e = impl_->icp->align(impl_->map_points, cur, prior->x, prior->y, prior->yaw, false);
+    const geometry::Pose2 est(e.x, e.y, e.phi);
     const geometry::Pose2 corr = prior->inverse() * est;
     const double qe = quality(pts, est);
     const bool plausible = !found_ || (std::hypot(corr.x, corr.y) <= options_.max_correction_m &&

@@ -6,55 +6,59 @@
 #include <vector>
 #include <optional>
 
-#include <mrpt/maps/CSimplePointsMap.h>
-#include <mrpt/poses/CPose2D.h>
-#include <mrpt/poses/CPosePDF.h>
-#include <mrpt/slam/CICP.h>
-
 #include "common/time.h"
 #include "geometry/pose2.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::platform {
 
+// MRPT's ICP (mrpt_module) is loaded at the first match: a static site's
+// sensors settle and never need it.
 struct MotionWatch::Impl {
-  mrpt::slam::CICP icp;
-  std::optional<mrpt::maps::CSimplePointsMap> reference;
+  std::optional<mrpt_module::Icp> icp;
+  bool has_reference = false;
+  std::vector<float> reference_xy;      ///< the reference scan's returns (sensor frame, as floats)
   std::vector<float> reference_ranges;  ///< NaN where no return
   int64_t reference_ns = 0;
+  mrpt_module::Icp& matcher() {
+    if (!icp) {
+      mrpt_module::IcpOptions o;
+      o.max_iterations = 40;
+      o.threshold_dist = 0.6;
+      o.threshold_ang = 0.0;
+      o.smallest_threshold_dist = 0.05;
+      o.skip_cov_calculation = true;
+      o.corresponding_points_decimation = 1;
+      icp.emplace(o);
+    }
+    return *icp;
+  }
 };
 
-MotionWatch::MotionWatch(MotionWatchOptions options) : options_(options), impl_(std::make_unique<Impl>()) {
-  auto& o = impl_->icp.options;
-  o.maxIterations = 40;
-  o.thresholdDist = 0.6;
-  o.thresholdAng = 0.0;
-  o.smallestThresholdDist = 0.05;
-  o.skip_cov_calculation = true;
-  o.corresponding_points_decimation = 1;
-}
+MotionWatch::MotionWatch(MotionWatchOptions options) : options_(options), impl_(std::make_unique<Impl>()) {}
 MotionWatch::~MotionWatch() = default;
 MotionWatch::MotionWatch(MotionWatch&&) noexcept = default;
 MotionWatch& MotionWatch::operator=(MotionWatch&&) noexcept = default;
 
 bool MotionWatch::add(const sensors::Scan& scan) {
   if (moving_) return false;
-  if (impl_->reference && scan.stamp_ns - impl_->reference_ns < secondsToNs(options_.check_period_s) &&
+  if (impl_->has_reference && scan.stamp_ns - impl_->reference_ns < secondsToNs(options_.check_period_s) &&
       scan.stamp_ns >= impl_->reference_ns)
     return false;
-  mrpt::maps::CSimplePointsMap cur;
+  std::vector<float> cur;  // x, y of every return
   std::vector<float> ranges(scan.size(), std::numeric_limits<float>::quiet_NaN());
   int n = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!scan.isReturn(i)) continue;
     ranges[i] = scan.ranges_m[i];
     const Eigen::Vector2d p = scan.point(i);
-    cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+    cur.push_back(static_cast<float>(p.x()));
+    cur.push_back(static_cast<float>(p.y()));
     ++n;
   }
   if (n < options_.min_points) return false;
-  cur.mark_as_modified();
   bool verdict = false;
-  if (impl_->reference && scan.stamp_ns > impl_->reference_ns) {  // (time going back: start again)
+  if (impl_->has_reference && scan.stamp_ns > impl_->reference_ns) {  // (time going back: start again)
     ++checks_;
     int both = 0, still = 0;
     if (impl_->reference_ranges.size() == ranges.size())
@@ -71,12 +75,13 @@ bool MotionWatch::add(const sensors::Scan& scan) {
     // and the match is most of the cost (a static site's sensors settle).
     bool moved = false;
     if (unsettled) {
-      mrpt::slam::CICP::TReturnInfo info;
-      const auto pdf = impl_->icp.Align(&*impl_->reference, &cur, mrpt::poses::CPose2D(0, 0, 0), info);
-      const mrpt::poses::CPose2D d = pdf->getMeanVal();
-      last_motion_m_ = std::hypot(d.x(), d.y());
-      last_turn_deg_ = geometry::radToDeg(std::abs(d.phi()));
-      moved = info.goodness < options_.min_goodness || last_motion_m_ > options_.min_motion_m ||
+      mrpt_module::PointMap reference, current;
+      reference.assign(impl_->reference_xy);
+      current.assign(cur);
+      const mrpt_module::IcpResult d = impl_->matcher().align(reference, current, 0, 0, 0);
+      last_motion_m_ = std::hypot(d.x, d.y);
+      last_turn_deg_ = geometry::radToDeg(std::abs(d.phi));
+      moved = d.goodness < options_.min_goodness || last_motion_m_ > options_.min_motion_m ||
               last_turn_deg_ > options_.min_turn_deg;
     } else {
       last_motion_m_ = 0.0;
@@ -88,7 +93,8 @@ bool MotionWatch::add(const sensors::Scan& scan) {
       verdict = true;
     }
   }
-  impl_->reference = std::move(cur);
+  impl_->has_reference = true;
+  impl_->reference_xy = std::move(cur);
   impl_->reference_ranges = std::move(ranges);
   impl_->reference_ns = scan.stamp_ns;
   return verdict;

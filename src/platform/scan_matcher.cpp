@@ -3,12 +3,8 @@
 #include <ctime>
 #include <map>
 
-#include <mrpt/maps/CSimplePointsMap.h>
-#include <mrpt/poses/CPose2D.h>
-#include <mrpt/poses/CPosePDF.h>
-#include <mrpt/slam/CICP.h>
-
 #include "common/time.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::platform {
 
@@ -20,13 +16,11 @@ double threadCpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-mrpt::poses::CPose2D toMrpt(const geometry::Pose2& p) { return mrpt::poses::CPose2D(p.x, p.y, p.yaw); }
-geometry::Pose2 fromMrpt(const mrpt::poses::CPose2D& p) { return geometry::Pose2(p.x(), p.y(), p.phi()); }
-
 }  // namespace
 
 struct ScanMatchingPoseProvider::Impl {
-  mrpt::slam::CICP icp;
+  explicit Impl(const mrpt_module::IcpOptions& o) : icp(o) {}
+  mrpt_module::Icp icp;
   struct Keyframe {
     geometry::Pose2 T_site_platform;
     std::vector<Eigen::Vector2d> points_site;
@@ -36,7 +30,7 @@ struct ScanMatchingPoseProvider::Impl {
   /// other's, were seen to pull a platform half a metre apart).
   struct LocalMap {
     std::deque<Keyframe> keyframes;
-    mrpt::maps::CSimplePointsMap local_map;
+    mrpt_module::PointMap local_map;
     bool map_dirty = true;
     std::optional<geometry::Pose2> last_keyframe_pose;
     void rebuild();
@@ -46,32 +40,35 @@ struct ScanMatchingPoseProvider::Impl {
 
 void ScanMatchingPoseProvider::Impl::LocalMap::rebuild() {
   if (!map_dirty) return;
-  local_map.clear();
   std::size_t n = 0;
   for (const auto& k : keyframes) n += k.points_site.size();
-  local_map.reserve(n);
+  std::vector<float> xy;
+  xy.reserve(2 * n);
   for (const auto& k : keyframes)
-    for (const auto& p : k.points_site) local_map.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
-  local_map.mark_as_modified();
+    for (const auto& p : k.points_site) {
+      xy.push_back(static_cast<float>(p.x()));
+      xy.push_back(static_cast<float>(p.y()));
+    }
+  local_map.assign(xy);
   map_dirty = false;
 }
 
 ScanMatchingPoseProvider::ScanMatchingPoseProvider(ScanMatchingOptions options,
                                                    std::optional<geometry::Pose2> initial_pose,
                                                    std::unique_ptr<OdometryPoseProvider> odometry)
-    : options_(options), impl_(std::make_unique<Impl>()), odometry_(std::move(odometry)),
-      initial_(initial_pose.value_or(geometry::Pose2())) {
-  auto& o = impl_->icp.options;
-  o.ICP_algorithm = mrpt::slam::icpClassic;
-  o.maxIterations = static_cast<unsigned>(options_.icp_max_iterations);
-  o.thresholdDist = options_.icp_threshold_m;
-  o.thresholdAng = 0.0;
-  o.ALFA = 0.5;
-  o.smallestThresholdDist = options_.icp_smallest_threshold_m;
-  o.onlyUniqueRobust = false;
+    : options_(options), odometry_(std::move(odometry)), initial_(initial_pose.value_or(geometry::Pose2())) {
+  mrpt_module::IcpOptions o;
+  o.levenberg_marquardt = false;  // icpClassic
+  o.max_iterations = static_cast<unsigned>(options_.icp_max_iterations);
+  o.threshold_dist = options_.icp_threshold_m;
+  o.threshold_ang = 0.0;
+  o.alfa = 0.5;
+  o.smallest_threshold_dist = options_.icp_smallest_threshold_m;
+  o.only_unique_robust = false;
   o.skip_cov_calculation = true;
   o.skip_quality_calculation = true;
   o.corresponding_points_decimation = 1;
+  impl_ = std::make_unique<Impl>(o);
 }
 
 ScanMatchingPoseProvider::~ScanMatchingPoseProvider() = default;
@@ -146,15 +143,18 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
   Impl::LocalMap& lm = impl_->maps[sensor];
   if (!lm.keyframes.empty() && static_cast<int>(pts.size()) >= options_.min_points) {
     lm.rebuild();
-    mrpt::maps::CSimplePointsMap cur;
-    cur.reserve(pts.size());
-    for (const auto& p : pts) cur.insertPointFast(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
-    cur.mark_as_modified();
-    mrpt::slam::CICP::TReturnInfo info;
-    const auto pdf = impl_->icp.Align(&lm.local_map, &cur, toMrpt(prior), info);
-    const geometry::Pose2 est = fromMrpt(pdf->getMeanVal());
+    std::vector<float> xy;
+    xy.reserve(2 * pts.size());
+    for (const auto& p : pts) {
+      xy.push_back(static_cast<float>(p.x()));
+      xy.push_back(static_cast<float>(p.y()));
+    }
+    mrpt_module::PointMap cur;
+    cur.assign(xy);
+    const mrpt_module::IcpResult info = impl_->icp.align(lm.local_map, cur, prior.x, prior.y, prior.yaw);
+    const geometry::Pose2 est(info.x, info.y, info.phi);
     rec.goodness = info.goodness;
-    rec.iterations = static_cast<int>(info.nIterations);
+    rec.iterations = static_cast<int>(info.iterations);
     const geometry::Pose2 corr = prior.inverse() * est;
     const bool plausible = std::hypot(corr.x, corr.y) <= options_.max_correction_m &&
                            std::abs(corr.yaw) <= geometry::degToRad(options_.max_correction_deg);

@@ -6,9 +6,10 @@ laflector_add_library(sensors
           ros_odometry.cpp lcm_odometry_codec.cpp odometry_reader.cpp ros2_odometry.cpp
           ros1_bag.cpp ros1_bag_source.cpp ros1_bag_writer.cpp
           ros2_bag_source.cpp rawlog.cpp lcm_log_source.cpp recording.cpp site_resolver.cpp
-  DEPS laflector::common laflector::geometry laflector::site laflector::lcm_types Eigen3::Eigen)
+  DEPS laflector::common laflector::geometry laflector::site laflector::lcm_types laflector::mrpt_client Eigen3::Eigen)
+# MRPT rawlogs: rawlog.cpp calls liblaflector_mrpt.so (src/mrpt_module).
 target_link_libraries(laflector_sensors PRIVATE
-  SQLite::SQLite3 BZip2::BZip2 laflector_lz4 ZLIB::ZLIB mrpt::obs mrpt::maps)
+  SQLite::SQLite3 BZip2::BZip2 laflector_lz4 ZLIB::ZLIB)
 
 # Live sources (LCM, MRPT hwdrivers) and the simulated room/device: a library
 # of their own so that file readers do not drag in MRPT hwdrivers.

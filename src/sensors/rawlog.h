@@ -11,6 +11,8 @@
 /// are ignored). Beams flagged invalid whose range looks like a return are
 /// read as NaN (no return). MRPT stores no range_min (read as 0) and integer
 /// intensities (rounded on write).
+///
+/// Both live in liblaflector_mrpt.so (mrpt_module/api.h), loaded on first use.
 
 #include <memory>
 #include <string>
@@ -35,8 +37,7 @@ class RawlogWriter {
   void close();
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  void* impl_ = nullptr;  ///< mrpt_module's writer
 };
 
 }  // namespace laflector::sensors

@@ -8,11 +8,11 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <laflector_lcm/tracks_t.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/time.h"
+#include "mrpt_module/client.h"
 
 namespace laflector::tracker_app {
 
@@ -254,7 +254,7 @@ void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const
     cv::putText(img, s.name, px(T.x, T.y) + cv::Point(6, 12), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 150), 1);
   }
   cv::putText(img, title, cv::Point(6, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
-  if (!cv::imwrite(path, img)) throw InputError(path + ": cannot write the PNG");
+  if (!mrpt_module::writeImage(path, img)) throw InputError(path + ": cannot write the PNG");
 }
 
 }  // namespace laflector::tracker_app
