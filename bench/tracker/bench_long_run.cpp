@@ -171,6 +171,9 @@ int main(int argc, char** argv) {
     std::printf("\nsimulator %.1f s CPU (both passes), tracker %.1f s CPU; max %lld tracks at once; load average at the "
                 "end: %s %s %s\n",
                 sim_cpu_s, tracker_cpu_s, static_cast<long long>(r.max_concurrent), l1.c_str(), l5.c_str(), l15.c_str());
+    std::printf("smoother: at most %lld updates held; its scan history (hidden-row check): at most %lld scans, %.1f MB\n",
+                static_cast<long long>(r.smoother_max_held), static_cast<long long>(r.history_max_scans),
+                static_cast<double>(r.history_max_bytes) / (1024.0 * 1024.0));
   } catch (const std::exception& e) {
     std::cerr << "bench_long_run: " << e.what() << "\n";
     return 1;

@@ -223,7 +223,7 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   }
   if (!plat.odometry_channel.empty()) lcm.subscribe(plat.odometry_channel, &Handler::onOdometry, &handler);
   std::unique_ptr<TracksCsvWriter> csv;
-  if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv);
+  if (!o.tracks_csv.empty()) csv = std::make_unique<TracksCsvWriter>(o.tracks_csv, false, 0);
   // When every sensor goes quiet the whole reorder window is released at
   // once (~25 updates per second of window per sensor). Published back to
   // back, LCM 1.3.1's UDP receivers (lcm-logger) drop most of such a burst,

@@ -649,6 +649,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     r.smoother_hidden_online = smoother->hiddenKeptOnline();
     r.smoother_dropped_tail = smoother->droppedTail();
     r.smoother_filled_births = smoother->birthsFilled();
+    r.history_max_scans = static_cast<int64_t>(history->maxHeld());
+    r.history_max_bytes = static_cast<int64_t>(history->maxBytes());
   }
   progress.finish();
   if (csv) csv->close();

@@ -98,6 +98,10 @@ struct OfflineResult {
   int64_t smoother_hidden_online = 0;   ///< occluded rows whose smoothed place was seen through: online estimate kept
   int64_t smoother_dropped_tail = 0;    ///< rows after the last detection of tracks that ended unseen, left out
   int64_t smoother_filled_births = 0;   ///< rows added between a track's first detection and its confirmation
+  /// The scans kept for the smoother's hidden-row check (ScanHistory): the
+  /// most at once and the memory they kept alive then (not in the summary).
+  int64_t history_max_scans = 0;
+  int64_t history_max_bytes = 0;
   double wall_s = 0;
   double duration_s = 0;       ///< first to last scan stamp
   double first_stamp_s = 0;

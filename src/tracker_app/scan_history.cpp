@@ -20,16 +20,35 @@ PastScan ScanHistory::of(const UpdateEvent& ev) {
   return p;
 }
 
+std::size_t ScanHistory::bytesOf(const PastScan& s) {
+  std::size_t n = sizeof(PastScan);
+  if (s.scan) {
+    const sensors::Scan& x = *s.scan;
+    n += sizeof(sensors::Scan) + x.ranges_m.capacity() * sizeof(float) + x.intensities.capacity() * sizeof(float) +
+         x.topic.capacity() + x.sensor.capacity();
+  }
+  if (s.person_beams) n += sizeof(std::vector<uint8_t>) + s.person_beams->capacity();
+  return n;
+}
+
 void ScanHistory::add(const PastScan& s) {
   if (!s.scan || s.sensor < 0 || s.sensor >= static_cast<int>(per_sensor_.size())) return;
   auto& q = per_sensor_[static_cast<std::size_t>(s.sensor)];
   if (!q.empty() && s.stamp_ns < q.back().stamp_ns) return;  // out of order: the tracker applied it late
   q.push_back(s);
+  ++held_;
+  bytes_ += bytesOf(s);
+  max_held_ = std::max(max_held_, held_);
+  max_bytes_ = std::max(max_bytes_, bytes_);
   newest_ns_ = std::max(newest_ns_, s.stamp_ns);
   // Each sensor keeps its newest scan before the window too (the one in
   // force at the window's start).
   for (auto& d : per_sensor_)
-    while (d.size() >= 2 && d[1].stamp_ns <= newest_ns_ - keep_ns_) d.pop_front();
+    while (d.size() >= 2 && d[1].stamp_ns <= newest_ns_ - keep_ns_) {
+      --held_;
+      bytes_ -= bytesOf(d.front());
+      d.pop_front();
+    }
 }
 
 bool ScanHistory::seenThrough(int64_t stamp_ns, const Eigen::Vector2d& p_site) const {

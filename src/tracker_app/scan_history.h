@@ -45,9 +45,15 @@ class ScanHistory {
   /// occlusion test, fusion::ScanVisibility). False without such scans.
   bool seenThrough(int64_t stamp_ns, const Eigen::Vector2d& p_site) const;
   std::size_t held() const;
+  /// The most scans held at once, and the most memory they kept alive at
+  /// once [bytes] (ranges, intensities, person flags, the Scan itself).
+  std::size_t maxHeld() const { return max_held_; }
+  std::size_t maxBytes() const { return max_bytes_; }
 
  private:
+  static std::size_t bytesOf(const PastScan& s);
   std::vector<std::deque<PastScan>> per_sensor_;  ///< time order
+  std::size_t held_ = 0, bytes_ = 0, max_held_ = 0, max_bytes_ = 0;
   int64_t keep_ns_;
   int64_t newest_ns_ = 0;
   mutable fusion::ScanVisibility vis_;

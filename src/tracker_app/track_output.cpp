@@ -27,10 +27,15 @@ std::string sensorList(uint64_t mask, const site::Site& site, const char* sep) {
 
 }  // namespace
 
-TracksCsvWriter::TracksCsvWriter(const std::string& path, bool include_coasting)
-    : path_(path), out_(path), include_coasting_(include_coasting) {
+TracksCsvWriter::TracksCsvWriter(const std::string& path, bool include_coasting, std::size_t buffer_bytes)
+    : path_(path), out_(path), include_coasting_(include_coasting), buffer_bytes_(buffer_bytes) {
   if (!out_) throw InputError(path + ": cannot create the tracks CSV");
   out_ << "t,track_id,x,y,vx,vy,state,sigma_x_m,sigma_y_m,age_s,since_seen_s,sensors\n";
+  pending_.reserve(buffer_bytes_ + 1024);
+}
+
+TracksCsvWriter::~TracksCsvWriter() {
+  if (out_.is_open() && !pending_.empty()) out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
 }
 
 namespace {
@@ -77,13 +82,22 @@ void TracksCsvWriter::write(int64_t stamp_ns, const std::vector<tracking::TrackV
     *p++ = ',';
     p = putFixed(p, end, nsToSeconds(stamp_ns - t.last_seen_ns), 3);
     *p++ = ',';
-    out_.write(buf, p - buf);
-    out_ << sensorsOf(t.sensors_recent, site) << '\n';
+    pending_.append(buf, static_cast<std::size_t>(p - buf));
+    pending_ += sensorsOf(t.sensors_recent, site);
+    pending_ += '\n';
     ++rows_;
+  }
+  if (pending_.size() >= buffer_bytes_) {
+    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+    pending_.clear();
   }
 }
 
 void TracksCsvWriter::close() {
+  if (!pending_.empty()) {
+    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+    pending_.clear();
+  }
   out_.flush();
   if (!out_) throw InputError(path_ + ": write failed");
   out_.close();

@@ -24,7 +24,11 @@ namespace laflector::tracker_app {
 class TracksCsvWriter {
  public:
   /// Throws InputError naming the path when it cannot be created.
-  explicit TracksCsvWriter(const std::string& path, bool include_coasting = false);
+  /// Rows reach the stream in chunks of `buffer_bytes` (0: at every write(), as live mode wants).
+  explicit TracksCsvWriter(const std::string& path, bool include_coasting = false, std::size_t buffer_bytes = 64 * 1024);
+  ~TracksCsvWriter();  ///< writes what is still buffered (close() reports errors)
+  TracksCsvWriter(const TracksCsvWriter&) = delete;
+  TracksCsvWriter& operator=(const TracksCsvWriter&) = delete;
   void write(int64_t stamp_ns, const std::vector<tracking::TrackView>& tracks, const site::Site& site);
   int64_t rows() const { return rows_; }
   void close();
@@ -37,6 +41,10 @@ class TracksCsvWriter {
   bool include_coasting_;
   int64_t rows_ = 0;
   std::unordered_map<uint64_t, std::string> sensor_lists_;
+  /// Rows formatted, not yet handed to the stream (one stream write per
+  /// ~64 KB instead of three per row).
+  std::string pending_;
+  std::size_t buffer_bytes_;
 };
 
 /// One row of a tracks CSV as read back.

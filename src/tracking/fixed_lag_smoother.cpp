@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <unordered_map>
 
 #include <Eigen/Cholesky>
 
@@ -21,7 +22,7 @@ FixedLagSmoother::FixedLagSmoother(const SmoothingOptions& options, const Motion
 
 void FixedLagSmoother::push(int64_t stamp_ns, int64_t update_seq, const std::vector<TrackView>& tracks) {
   if (!frames_.empty() && stamp_ns < frames_.back().stamp_ns) stamp_ns = frames_.back().stamp_ns;  // never backwards
-  frames_.push_back({stamp_ns, update_seq, tracks});
+  frames_.push_back({stamp_ns, update_seq, tracks, {}});
   max_held_ = std::max(max_held_, frames_.size());
   const auto lag_ns = static_cast<int64_t>(options_.lag_s * 1e9);
   if (stamp_ns - frames_.front().stamp_ns >= 2 * lag_ns) smoothAndRelease(stamp_ns - lag_ns);
@@ -63,12 +64,32 @@ void FixedLagSmoother::fillBirths() {
 
 void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
   if (options_.fill_births) fillBirths();
-  // Occurrences of each track in the held frames, oldest first.
-  std::map<int64_t, std::vector<std::pair<std::size_t, std::size_t>>> chains;
   std::size_t release = 0;
   while (release < frames_.size() && frames_[release].stamp_ns < until_ns) ++release;
-  for (std::size_t f = 0; f < frames_.size(); ++f)
-    for (std::size_t k = 0; k < frames_[f].tracks.size(); ++k) chains[frames_[f].tracks[k].id].push_back({f, k});
+  // Each track's first and newest occurrence in the held frames, and its
+  // running smoothed state (the backward pass below visits the frames
+  // newest first, each frame's tracks in reverse, so that every track meets
+  // its occurrences newest first, as a backward pass along each track's own
+  // chain of occurrences does: the same operations in the same order per
+  // track, frames read one after the other instead of a track at a time).
+  struct Chain {
+    std::size_t first_f, last_f, last_k;
+    Vector4d xs;
+    Matrix4d Ps;
+    int64_t next_ns = 0;  ///< stamp of the occurrence xs, Ps belong to
+  };
+  std::unordered_map<int64_t, Chain> chains;
+  chains.reserve(64);
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    Frame& fr = frames_[f];
+    for (std::size_t k = 0; k < fr.tracks.size(); ++k) {
+      auto [it, fresh] = chains.try_emplace(fr.tracks[k].id);
+      if (fresh) it->second.first_f = f;
+      it->second.last_f = f;
+      it->second.last_k = k;
+    }
+    fr.gains.resize(fr.tracks.size());  // fillBirths appends tracks: the cached ones keep their index
+  }
   // Smoothed copies of the frames to release.
   std::vector<std::vector<TrackView>> out(release);
   std::vector<std::vector<char>> drop(release);
@@ -77,47 +98,57 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
     drop[f].assign(out[f].size(), 0);
   }
   const std::size_t newest = frames_.size() - 1;
-  for (const auto& [id, chain] : chains) {
-    if (chain.front().first >= release) continue;  // nothing of it leaves now
-    // Hidden rows of a track that ended before it was seen again: the person
-    // left (or was lost) while hidden; where they were is a guess, not a path.
-    if (options_.drop_unresolved_hidden && chain.back().first < newest) {
-      const int64_t last_seen = frames_[chain.back().first].tracks[chain.back().second].last_seen_ns;
-      for (const auto& [f, k] : chain)
-        if (f < release && frames_[f].tracks[k].state == TrackState::kOccluded &&
-            frames_[f].tracks[k].last_seen_ns >= last_seen)
-          drop[f][k] = 1;
-    }
-    // Published after the last detection of a track that ended unseen, not
-    // held as a standing person: predictions past someone who left.
-    if (options_.drop_unseen_tail && chain.back().first < newest) {
-      const int64_t last_seen = frames_[chain.back().first].tracks[chain.back().second].last_seen_ns;
-      for (const auto& [f, k] : chain) {
-        const TrackView& v = frames_[f].tracks[k];
-        if (f < release && !drop[f][k] && v.state == TrackState::kConfirmed && !v.held &&
-            frames_[f].stamp_ns > last_seen && v.last_seen_ns >= last_seen) {
-          drop[f][k] = 1;
-          ++tail_dropped_;
-        }
+  for (std::size_t f = 0; f < release; ++f) {
+    const Frame& fr = frames_[f];
+    for (std::size_t k = 0; k < fr.tracks.size(); ++k) {
+      const Chain& c = chains.find(fr.tracks[k].id)->second;
+      if (c.last_f >= newest) continue;  // still going
+      const int64_t last_seen = frames_[c.last_f].tracks[c.last_k].last_seen_ns;
+      const TrackView& v = fr.tracks[k];
+      // Hidden rows of a track that ended before it was seen again: the person
+      // left (or was lost) while hidden; where they were is a guess, not a path.
+      if (options_.drop_unresolved_hidden && v.state == TrackState::kOccluded && v.last_seen_ns >= last_seen)
+        drop[f][k] = 1;
+      // Published after the last detection of a track that ended unseen, not
+      // held as a standing person: predictions past someone who left.
+      if (options_.drop_unseen_tail && !drop[f][k] && v.state == TrackState::kConfirmed && !v.held &&
+          fr.stamp_ns > last_seen && v.last_seen_ns >= last_seen) {
+        drop[f][k] = 1;
+        ++tail_dropped_;
       }
     }
-    // Backwards from the newest occurrence (its filtered state).
-    Vector4d xs = frames_[chain.back().first].tracks[chain.back().second].x;
-    Matrix4d Ps = frames_[chain.back().first].tracks[chain.back().second].P;
-    for (std::size_t n = chain.size() - 1; n-- > 0;) {
-      const auto [f, k] = chain[n];
-      const TrackView& cur = frames_[f].tracks[k];
-      const double dt = static_cast<double>(frames_[chain[n + 1].first].stamp_ns - frames_[f].stamp_ns) * 1e-9;
+  }
+  // Backwards from each track's newest occurrence (its filtered state).
+  for (std::size_t f = frames_.size(); f-- > 0;) {
+    Frame& fr = frames_[f];
+    for (std::size_t k = fr.tracks.size(); k-- > 0;) {
+      const TrackView& cur = fr.tracks[k];
+      Chain& c = chains.find(cur.id)->second;
+      if (c.first_f >= release) continue;  // nothing of it leaves now
+      if (f == c.last_f && k == c.last_k) {
+        c.xs = cur.x;
+        c.Ps = cur.P;
+        c.next_ns = fr.stamp_ns;
+        continue;
+      }
+      const int64_t dt_ns = c.next_ns - fr.stamp_ns;
+      const double dt = static_cast<double>(dt_ns) * 1e-9;
       const Matrix4d F = CvKalman::transition(dt);
       const Matrix4d Pp = F * cur.P * F.transpose() + CvKalman::processNoise(dt, motion_.accel_psd_m2ps3);
-      // C = P_f F' Pp^-1 (Pp symmetric positive definite).
-      const Matrix4d C = Pp.ldlt().solve(F * cur.P).transpose();
-      xs = cur.x + C * (xs - F * cur.x);
-      Ps = cur.P + C * (Ps - Pp) * C.transpose();
-      Ps = 0.5 * (Ps + Ps.transpose());
+      // C = P_f F' Pp^-1 (Pp symmetric positive definite), once per occurrence.
+      Gain& g = fr.gains[k];
+      if (g.dt_ns != dt_ns) {
+        g.C = Pp.ldlt().solve(F * cur.P).transpose();
+        g.dt_ns = dt_ns;
+      }
+      const Matrix4d& C = g.C;
+      c.xs = cur.x + C * (c.xs - F * cur.x);
+      c.Ps = cur.P + C * (c.Ps - Pp) * C.transpose();
+      c.Ps = 0.5 * (c.Ps + c.Ps.transpose());
+      c.next_ns = fr.stamp_ns;
       if (f < release) {
-        out[f][k].x = xs;
-        out[f][k].P = Ps;
+        out[f][k].x = c.xs;
+        out[f][k].P = c.Ps;
       }
     }
   }

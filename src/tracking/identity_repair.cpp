@@ -104,8 +104,11 @@ bool IdentityRepair::fit(int64_t raw, int64_t t0_ns, int64_t t1_ns, int64_t ref_
   double n = 0, st = 0, stt = 0;
   Eigen::Vector2d sp(0, 0), stp(0, 0);
   int64_t first = -1, last = -1;
-  for (const Frame& f : frames_) {
-    if (f.stamp_ns < t0_ns) continue;
+  // Held frames are in stamp order: start at the first of the window.
+  const auto from = std::lower_bound(frames_.begin(), frames_.end(), t0_ns,
+                                     [](const Frame& f, int64_t t) { return f.stamp_ns < t; });
+  for (auto it = from; it != frames_.end(); ++it) {
+    const Frame& f = *it;
     if (f.stamp_ns > t1_ns) break;
     for (std::size_t k = 0; k < f.raw.size(); ++k) {
       if (f.raw[k] != raw || !isPublished(f.tracks[k].state)) continue;
