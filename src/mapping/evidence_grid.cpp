@@ -70,9 +70,12 @@ struct EvidenceGrid::Impl {
   // cache line of them.
   struct Counts {
     uint16_t occ = 0, free = 0;
-    uint8_t stat = 0;  // staticCell(), kept up to date by every update
   };
   std::vector<Counts> cells;
+  /// staticCell() of every cell, kept up to date by every update (a byte
+  /// map of its own: isStatic() reads a few neighbours of every foreground
+  /// return, and this one stays in cache).
+  std::vector<uint8_t> stat;
   EvidenceGridOptions opt;
   Cell l_occ = 0, l_free = 0, thr_occ = 0, thr_free = 0;
   bool has_extent = false;
@@ -102,6 +105,7 @@ struct EvidenceGrid::Impl {
            static_cast<float>(std::floor(m0 / res) * res), static_cast<float>(std::ceil(m1 / res) * res),
            static_cast<float>(res));
     std::vector<Counts> c(g.getSizeX() * g.getSizeY());
+    std::vector<uint8_t> st(c.size(), 0);
     if (has_extent) {
       // Copy the old cells into the new grid (same resolution, aligned).
       const int dx = static_cast<int>(std::lround((grid.getXMin() - g.getXMin()) / res));
@@ -114,10 +118,12 @@ struct EvidenceGrid::Impl {
           const std::size_t to = static_cast<std::size_t>(cy + dy) * g.getSizeX() + (cx + dx);
           raw[to] = old_raw[from];
           c[to] = cells[from];
+          st[to] = stat[from];
         }
     }
     grid = std::move(g);
     cells = std::move(c);
+    stat = std::move(st);
     x0 = n0;
     x1 = n1;
     y0 = m0;
@@ -146,7 +152,7 @@ struct EvidenceGrid::Impl {
                                      static_cast<unsigned>(w));
       const std::size_t k = index(hx, hy);
       count(cells[k], &Counts::occ);
-      cells[k].stat = staticCell(k);
+      stat[k] = staticCell(k);
     }
     if (stop_m <= 0.0) return;
     traverseGrid(x_min, y_min, res, w, h, from, to, [&](int cx, int cy, double t) {
@@ -158,7 +164,7 @@ struct EvidenceGrid::Impl {
       const std::size_t k = index(cx, cy);
       Counts& c = cells[k];
       count(c, &Counts::free);
-      if (c.stat) c.stat = staticCell(k);  // free evidence can only end static-ness
+      if (stat[k]) stat[k] = staticCell(k);  // free evidence can only end static-ness
       return true;
     });
   }
@@ -260,7 +266,7 @@ bool EvidenceGrid::isStatic(const Eigen::Vector2d& p) const {
     const double dy = y + 0.5 - gy;
     for (int x = std::max(0, cx - k); x <= std::min(w - 1, cx + k); ++x) {
       const double dx = x + 0.5 - gx;
-      if (dx * dx + dy * dy <= reach2 && g.cells[g.index(x, y)].stat) return true;
+      if (dx * dx + dy * dy <= reach2 && g.stat[g.index(x, y)]) return true;
     }
   }
   return false;
@@ -315,7 +321,7 @@ int EvidenceGrid::sizeY() const { return impl_->has_extent ? impl_->ny() : 0; }
 
 int64_t EvidenceGrid::staticCells() const {
   int64_t n = 0;
-  for (const auto& c : impl_->cells) n += c.stat;
+  for (uint8_t c : impl_->stat) n += c;
   return n;
 }
 
@@ -334,7 +340,7 @@ std::vector<uint8_t> EvidenceGrid::toGrey() const {
     for (int cx = 0; cx < w; ++cx) {
       const std::size_t k = g.index(cx, cy);
       uint8_t v = 205;
-      if (g.cells[k].stat) v = 0;
+      if (g.stat[k]) v = 0;
       else if (g.cells[k].occ + g.cells[k].free > 0) v = (1.0 - Grid::l2p(g.grid.getRawMap()[k])) > 0.5 ? 100 : 254;
       img[static_cast<std::size_t>(h - 1 - cy) * w + cx] = v;
     }

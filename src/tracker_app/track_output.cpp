@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "common/fixed_format.h"
 #include "common/time.h"
 #include "mrpt_module/client.h"
 
@@ -40,12 +41,11 @@ TracksCsvWriter::~TracksCsvWriter() {
 
 namespace {
 
-// printf("%.Nf") of v, without printf: std::to_chars gives the same digits
-// (shortest-exact, round-half-even, "nan"/"inf" as glibc) at a fraction of
-// the cost (the CSV was a quarter of an offline run's CPU).
-char* putFixed(char* p, char* end, double v, int precision) {
-  return std::to_chars(p, end, v, std::chars_format::fixed, precision).ptr;
-}
+// printf("%.Nf") of v, without printf: the same digits (exact value,
+// round-half-even, "nan"/"inf" as glibc) at a fraction of the cost (the CSV
+// was a quarter of an offline run's CPU with printf, a tenth with
+// std::to_chars; common/fixed_format.h).
+char* putFixed(char* p, char* end, double v, int precision) { return formatFixed(p, end, v, precision); }
 
 }  // namespace
 
