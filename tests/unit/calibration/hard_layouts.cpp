@@ -8,6 +8,7 @@
 
 #include "calibration/correlative_search.h"
 #include "calibration/landscape.h"
+#include "sim/raycast.h"
 #include "sim/rng.h"
 #include "sim/simulate.h"
 #include "sim/world.h"
@@ -64,9 +65,50 @@ sim::SensorSpec sensor(const std::string& name, const Eigen::Vector2d& p, double
   return s;
 }
 
+// Whether sensor s sees floor point p well enough to resolve a person's
+// legs there (two returns on a 12 cm leg), `inside_deg` inside its field of
+// view, within `range_share` of that range and with nothing static in the
+// way.
+bool seesFloor(const sim::SensorSpec& s, const sim::StaticScene& scene, const Eigen::Vector2d& p,
+               double inside_deg = 1.0, double range_share = 1.0) {
+  const Eigen::Vector2d d = p - s.pose.translation();
+  const double r = d.norm();
+  const double legible_m = 0.06 / geometry::degToRad(s.resolution_deg);
+  if (r < 0.5 || r > range_share * std::min(s.range_max_m - 0.5, legible_m)) return false;
+  const double bearing = geometry::wrapAngle(std::atan2(d.y(), d.x()) - s.pose.yaw);
+  if (s.fov_deg < 359.0 && std::abs(bearing) > geometry::degToRad(0.5 * s.fov_deg - inside_deg)) return false;
+  return scene.cast(s.pose.translation(), d / r) > r + 0.2;
+}
+
 // Where people may walk: inside the walls with 0.5 m to spare.
+// Walks::kBetween: person k walks between sensors k and k+1 and, on every
+// leg of the walk, through floor both of them see (when there is any): what
+// the report asks the user to record, so that both sensors see the same
+// person at the same time. A straight walk from one sensor to the next may
+// never be seen by both (each one's blind sector facing the other, or the
+// way between them in one's blind sector while both see the floor beside it).
 void addPeople(sim::Scenario& sc, sim::Rng& r, Walks walks, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   const int n_sensors = static_cast<int>(sc.sensors.size());
+  std::vector<sim::StaticScene> scenes;
+  if (walks == Walks::kBetween) {
+    for (const auto& s : sc.sensors) {
+      scenes.emplace_back(sc.world.staticSegments(s.mount_height_m), sc.world.staticCircles(s.mount_height_m));
+    }
+  }
+  // Walkable floor both sensors a and b see, with margin (0.25 m grid).
+  auto coVisible = [&](int a, int b) {
+    std::vector<Eigen::Vector2d> out;
+    for (double x = lo.x(); x <= hi.x(); x += 0.25) {
+      for (double y = lo.y(); y <= hi.y(); y += 0.25) {
+        const Eigen::Vector2d p(x, y);
+        if (sc.world.clearance(p) < 0.5) continue;
+        if (seesFloor(sc.sensors[static_cast<std::size_t>(a)], scenes[static_cast<std::size_t>(a)], p, 5.0, 0.8) &&
+            seesFloor(sc.sensors[static_cast<std::size_t>(b)], scenes[static_cast<std::size_t>(b)], p, 5.0, 0.8))
+          out.push_back(p);
+      }
+    }
+    return out;
+  };
   for (int id = 1; id <= 3; ++id) {
     sim::Person person;
     person.id = id;
@@ -84,16 +126,32 @@ void addPeople(sim::Scenario& sc, sim::Rng& r, Walks walks, const Eigen::Vector2
     };
     Eigen::Vector2d start;
     int a = (id - 1) % n_sensors, b = id % n_sensors;
+    std::vector<Eigen::Vector2d> both;
     if (walks == Walks::kBetween) {
+      both = coVisible(a, b);
       start = nearSensor(a);
     } else {
       start = freePoint(r, sc.world, lo, hi, 0.5);
     }
+    // A stretch through the floor both see: from one point of it to another
+    // at least 2 m away where there is one (the farthest of a few draws).
+    auto throughBoth = [&](sim::PathBuilder& pb) {
+      const Eigen::Vector2d p = both[r.uniformInt(both.size())];
+      Eigen::Vector2d q = p;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector2d c = both[r.uniformInt(both.size())];
+        if ((c - p).norm() > (q - p).norm()) q = c;
+        if ((q - p).norm() >= 2.0) break;
+      }
+      pb.walkTo(p, r.uniform(0.9, 1.4));
+      if ((q - p).norm() > 0.3) pb.walkTo(q, r.uniform(0.9, 1.4));
+    };
     sim::PathBuilder pb(start, r.uniform(0.0, 2.0));
     bool to_b = true;
     while (pb.time() < sc.duration_s) {
       Eigen::Vector2d next;
       if (walks == Walks::kBetween) {
+        if (!both.empty()) throughBoth(pb);
         next = nearSensor(to_b ? b : a);
         to_b = !to_b;
       } else {
@@ -216,6 +274,56 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
   o.pinned_pose = truth[0];
   std::vector<std::unique_ptr<SensorModel>> models;
   out.result = calibrate(recs, o, &models);
+  if (std::getenv("CALIB_DEBUG")) {
+    // What the scene offers each pair: floor both see (from the true
+    // geometry) and how often the simulator put the same person in both
+    // sensors' scans within 70 ms of each other (beams hitting them).
+    const std::size_t ns = sc.sensors.size();
+    std::vector<sim::StaticScene> scenes;
+    for (const auto& s : sc.sensors) {
+      scenes.emplace_back(sc.world.staticSegments(s.mount_height_m), sc.world.staticCircles(s.mount_height_m));
+    }
+    const Eigen::Vector2d wlo = sc.world.boundsMin(), whi = sc.world.boundsMax();
+    for (const auto& s : sc.sensors) {
+      std::printf("  scene %s at (%.2f %.2f %.1f deg) fov %.0f res %.2f deg %.0f Hz range %.0f m\n", s.name.c_str(),
+                  s.pose.x, s.pose.y, geometry::radToDeg(s.pose.yaw), s.fov_deg, s.resolution_deg, s.rate_hz,
+                  s.range_max_m);
+    }
+    for (std::size_t a = 0; a < ns; ++a) {
+      for (std::size_t b = a + 1; b < ns; ++b) {
+        int cells = 0;
+        for (double x = wlo.x() + 0.125; x < whi.x(); x += 0.25) {
+          for (double y = wlo.y() + 0.125; y < whi.y(); y += 0.25) {
+            const Eigen::Vector2d p(x, y);
+            if (sc.world.clearance(p) < 0.5) continue;
+            cells += seesFloor(sc.sensors[a], scenes[a], p) && seesFloor(sc.sensors[b], scenes[b], p);
+          }
+        }
+        // Simultaneous sightings of the same person.
+        int both = 0, seen_a = 0;
+        std::vector<std::size_t> idx_b;
+        for (std::size_t k = 0; k < sim_out.scans.size(); ++k) {
+          if (sim_out.scans[k].sensor == sc.sensors[b].name) idx_b.push_back(k);
+        }
+        for (std::size_t k = 0; k < sim_out.scans.size(); ++k) {
+          if (sim_out.scans[k].sensor != sc.sensors[a].name) continue;
+          const int64_t t = sim_out.scans[k].stamp_ns;
+          for (int64_t id : sim_out.scan_hits[k]) {
+            ++seen_a;
+            bool hit = false;
+            for (std::size_t kb : idx_b) {
+              if (std::llabs(sim_out.scans[kb].stamp_ns - t) > 70000000LL) continue;
+              for (int64_t id2 : sim_out.scan_hits[kb]) hit = hit || id2 == id;
+            }
+            both += hit;
+          }
+        }
+        std::printf("  scene %s-%s co-visible floor %.1f m2; person-sightings of %s %d, also seen by %s %d\n",
+                    sc.sensors[a].name.c_str(), sc.sensors[b].name.c_str(), cells * 0.0625, sc.sensors[a].name.c_str(),
+                    seen_a, sc.sensors[b].name.c_str(), both);
+      }
+    }
+  }
   if (std::getenv("CALIB_DEBUG")) {
     // The landscape at the truth next to the chosen pose (debugging aid).
     const JointScorer js(models, o);
