@@ -206,9 +206,16 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
   }
   std::vector<PeopleLink> people;
   if (o.use_people) {
+    std::vector<int> min_legs(n, 1);
+    for (int i = 0; i < n; ++i) {
+      if (twoLegShare(models[i]->tracks) >= ro.two_leg_sensor_share) min_legs[i] = ro.people_min_legs;
+    }
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        PeopleLink l{i, j, timeAlignedPairs(models[i]->tracks, models[j]->tracks, o.people)};
+        PeopleLink l{i, j, timeAlignedPairs(models[i]->tracks, models[j]->tracks, o.people, min_legs[i], min_legs[j])};
+        if ((min_legs[i] > 1 || min_legs[j] > 1) && static_cast<int>(l.pairs.size()) < ro.min_two_leg_pairs) {
+          l.pairs = timeAlignedPairs(models[i]->tracks, models[j]->tracks, o.people);
+        }
         if (static_cast<int>(l.pairs.size()) > ro.max_people_pairs) {
           std::vector<CentroidPair> sub;
           const double step = static_cast<double>(l.pairs.size()) / ro.max_people_pairs;

@@ -40,14 +40,25 @@ struct RefineOptions {
   int outer_iterations = 4;
   int max_points_per_sensor = 1500;
   /// Least scale of a centroid pair residual [m]: each round raises it to the
-  /// RMS of the gated pairs (measured on sim_lab: 8-10 cm, legs and
-  /// occlusion), used by the next round and the covariance.
-  double people_sigma_m = 0.05;
+  /// RMS of the gated pairs, used by the next round and the covariance
+  /// (measured on sim_lab: 8-10 cm with single legs, which is why this was
+  /// 5 cm; with the two-leg pairs of people_min_legs 1-2 cm on the hard
+  /// layouts, 4.6 cm on sim_lab with its torso-height sensor). The Cauchy
+  /// knee stays at people_loss_scale * this, in metres.
+  double people_sigma_m = 0.015;
   int min_people_pairs_for_sigma = 30;  ///< fewer gated pairs: keep the scale
   double people_loss_scale = 2.0;  ///< Cauchy scale in units of people_sigma_m
   double people_gate_m = 0.4;      ///< pairs farther apart than this are outliers (first round) [m]
   double min_people_gate_m = 0.2;
   int max_people_pairs = 3000;     ///< per sensor pair (evenly subsampled)
+  /// Centroid pairs only where a sensor at leg height (two legs in at least
+  /// two_leg_sensor_share of its samples) saw two legs (see
+  /// timeAlignedPairs()), for sensor pairs with at least min_two_leg_pairs
+  /// of them (else every pair); 1: every pair. A single leg is up to a
+  /// stride and a hip from the body centre.
+  int people_min_legs = 2;
+  double two_leg_sensor_share = 0.3;
+  int min_two_leg_pairs = 50;
   int max_iterations = 100;        ///< Ceres iterations per outer round
 };
 

@@ -44,12 +44,14 @@ std::vector<Tracklet> buildTracklets(const std::vector<std::vector<MovingCluster
       track_used[c.track] = cl_used[c.cluster] = true;
       active[c.track].stamp_ns.push_back(t);
       active[c.track].position_m.push_back(clusters[c.cluster].position_m);
+      active[c.track].legs.push_back(clusters[c.cluster].legs);
     }
     for (std::size_t c = 0; c < clusters.size(); ++c) {
       if (cl_used[c]) continue;
       Tracklet tr;
       tr.stamp_ns.push_back(t);
       tr.position_m.push_back(clusters[c].position_m);
+      tr.legs.push_back(clusters[c].legs);
       active.push_back(std::move(tr));
     }
   }
@@ -62,7 +64,10 @@ std::vector<Tracklet> buildTracklets(const std::vector<std::vector<MovingCluster
 }
 
 std::vector<CentroidPair> timeAlignedPairs(const std::vector<Tracklet>& ti, const std::vector<Tracklet>& tj,
-                                           const PeopleOptions& o) {
+                                           const PeopleOptions& o, int min_legs_i, int min_legs_j) {
+  auto legsOk = [](const Tracklet& tr, std::size_t k, int min_legs) {
+    return min_legs <= 1 || (k < tr.legs.size() && tr.legs[k] >= min_legs);
+  };
   std::vector<CentroidPair> out;
   const int64_t max_dt = static_cast<int64_t>(o.max_pair_dt_s * 1e9);
   for (std::size_t a = 0; a < ti.size(); ++a) {
@@ -71,14 +76,17 @@ std::vector<CentroidPair> timeAlignedPairs(const std::vector<Tracklet>& ti, cons
       const Tracklet& B = tj[b];
       if (A.stamp_ns.back() < B.stamp_ns.front() || B.stamp_ns.back() < A.stamp_ns.front()) continue;
       for (std::size_t k = 0; k < A.stamp_ns.size(); ++k) {
+        if (!legsOk(A, k, min_legs_i)) continue;
         const int64_t t = A.stamp_ns[k];
         const auto it = std::lower_bound(B.stamp_ns.begin(), B.stamp_ns.end(), t);
         const std::size_t hi = static_cast<std::size_t>(it - B.stamp_ns.begin());
         Eigen::Vector2d p;
         if (hi < B.stamp_ns.size() && B.stamp_ns[hi] == t) {
+          if (!legsOk(B, hi, min_legs_j)) continue;
           p = B.position_m[hi];
         } else {
           if (hi == 0 || hi >= B.stamp_ns.size()) continue;
+          if (!legsOk(B, hi - 1, min_legs_j) || !legsOk(B, hi, min_legs_j)) continue;
           const int64_t t0 = B.stamp_ns[hi - 1], t1 = B.stamp_ns[hi];
           if (t - t0 > max_dt || t1 - t > max_dt) continue;
           const double f = static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
@@ -89,6 +97,15 @@ std::vector<CentroidPair> timeAlignedPairs(const std::vector<Tracklet>& ti, cons
     }
   }
   return out;
+}
+
+double twoLegShare(const std::vector<Tracklet>& tracks) {
+  std::size_t n = 0, two = 0;
+  for (const auto& tr : tracks) {
+    n += tr.legs.size();
+    for (int l : tr.legs) two += l >= 2;
+  }
+  return n ? static_cast<double>(two) / static_cast<double>(n) : 0.0;
 }
 
 Pose2 rigidFit(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {

@@ -38,6 +38,7 @@ struct PeopleOptions {
 struct Tracklet {
   std::vector<int64_t> stamp_ns;
   std::vector<Eigen::Vector2d> position_m;
+  std::vector<int> legs;  ///< leg clusters behind each sample (MovingCluster::legs)
 };
 
 /// Links per-scan clusters (scans in time order) into tracklets by nearest
@@ -56,9 +57,19 @@ struct CentroidPair {
 
 /// Every time-aligned pair between all tracklets of i and all tracklets of j
 /// (correspondence unknown: a pair per overlapping tracklet pair and sample).
+/// With min_legs_i / min_legs_j = 2 only samples of two legs seen by that
+/// sensor (for j: both samples b_j is interpolated between): a person one sensor sees as a single leg (the
+/// other hidden behind it, or too few returns on it) is that leg, up to a
+/// stride and a hip away from the body centre (simulated: 12 cm scatter and a
+/// few cm bias towards the sensor, against 0.5-1 cm for two legs).
 std::vector<CentroidPair> timeAlignedPairs(const std::vector<Tracklet>& tracks_i,
                                            const std::vector<Tracklet>& tracks_j,
-                                           const PeopleOptions& options = {});
+                                           const PeopleOptions& options = {}, int min_legs_i = 1,
+                                           int min_legs_j = 1);
+
+/// Share of a sensor's tracklet samples made of two or more leg clusters
+/// (about 0.8 for a LiDAR at leg height, near 0 at torso height).
+double twoLegShare(const std::vector<Tracklet>& tracks);
 
 struct PeopleMatch {
   bool valid = false;

@@ -249,6 +249,7 @@ std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const Stati
     m.stamp_ns = scan.stamp_ns;
     m.position_m = c;
     m.npoints = pts;
+    m.legs = members;
     out.push_back(m);
   }
   return out;

@@ -103,6 +103,7 @@ struct MovingCluster {
   int64_t stamp_ns = 0;
   Eigen::Vector2d position_m{0, 0};
   int npoints = 0;
+  int legs = 1;  ///< leg clusters merged into it
 };
 
 /// Person-like foreground clusters of one scan against the background.

@@ -45,10 +45,11 @@ TEST(CalibrateApp, SimulatedLabWithoutPosesIsCalibratedToCentimetres) {
     ASSERT_TRUE(cal.sensors[i].pose.has_value());
     const geometry::Pose2 e = c0.inverse() * *cal.sensors[i].pose;
     const geometry::Pose2 t = t0.inverse() * *truth.sensors[i].pose;
-    // Measured: 1.2 / 0.3 / 0.3 cm, <= 0.08 deg (people's residual scale
-    // measured, not assumed: before, 2.1 / 1.5 / 0.4 cm, <= 0.11 deg).
-    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.015) << cal.sensors[i].name;
-    EXPECT_LT(std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw))), 0.11) << cal.sensors[i].name;
+    // Measured: 0.4 / 0.4 / 0.5 cm, <= 0.05 deg (people pairs of two legs
+    // only; before: 0.9 / 0.1 / 0.5 cm, <= 0.06 deg; before the people's
+    // residual scale was measured: 2.1 / 1.5 / 0.4 cm, <= 0.11 deg).
+    EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.01) << cal.sensors[i].name;
+    EXPECT_LT(std::abs(geometry::radToDeg(geometry::wrapAngle(e.yaw - t.yaw))), 0.08) << cal.sensors[i].name;
   }
   EXPECT_TRUE(fs::exists(dir + "/out/map.png"));
   EXPECT_TRUE(fs::exists(dir + "/out/map.yaml"));

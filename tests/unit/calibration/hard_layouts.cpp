@@ -405,6 +405,65 @@ LayoutOutcome runHardLayout(const std::string& name, int run, Walks walks, const
       }
     }
   }
+  if (std::getenv("CALIB_DEBUG_PEOPLE")) {
+    // Each tracklet centroid against the nearest true body centre, in the
+    // sensor's frame: along the line of sight (+ away from the sensor) and
+    // across it, by range.
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const int nb = 4;
+      double sr[nb] = {0}, srr[nb] = {0}, st[nb] = {0}, stt[nb] = {0};
+      int cnt[nb] = {0};
+      for (const auto& tr : models[i]->tracks) {
+        for (std::size_t k = 0; k < tr.stamp_ns.size(); ++k) {
+          const double t = static_cast<double>(tr.stamp_ns[k] - sc.epoch_ns) * 1e-9;
+          const Eigen::Vector2d m = truth[i] * tr.position_m[k];
+          double best = 0.5;
+          Eigen::Vector2d c(0, 0);
+          for (const auto& person : sc.people) {
+            const sim::BodyParts b = person.at(t);
+            if (b.present && (b.center - m).norm() < best) {
+              best = (b.center - m).norm();
+              c = b.center;
+            }
+          }
+          if (best >= 0.5) continue;
+          if (std::getenv("CALIB_DEBUG_LEGS") && tr.legs[k] != std::atoi(std::getenv("CALIB_DEBUG_LEGS"))) continue;
+          const Eigen::Vector2d e = truth[i].rotation().transpose() * (m - c);
+          const Eigen::Vector2d los = tr.position_m[k].normalized();
+          const double range = tr.position_m[k].norm();
+          const int bin = std::min(nb - 1, static_cast<int>(range / 3.0));
+          const double er = e.dot(los), et = los.x() * e.y() - los.y() * e.x();
+          sr[bin] += er;
+          srr[bin] += er * er;
+          st[bin] += et;
+          stt[bin] += et * et;
+          ++cnt[bin];
+        }
+      }
+      for (std::size_t j = i + 1; j < truth.size(); ++j) {
+        const std::vector<CentroidPair> pairs = timeAlignedPairs(models[i]->tracks, models[j]->tracks, o.people);
+        const Pose2 t_ij = truth[i].inverse() * truth[j];
+        std::vector<Eigen::Vector2d> pa, pb, pa2, pb2;
+        for (const auto& c : pairs) {
+          if ((c.a_i - t_ij * c.b_j).norm() > 0.3) continue;
+          pa.push_back(c.a_i);
+          pb.push_back(c.b_j);
+        }
+        const Pose2 f = rigidFit(pa, pb);
+        std::printf("  people-only fit %s-%s at truth: %zu pairs, off %.2f cm %.3f deg\n", sc.sensors[i].name.c_str(),
+                    sc.sensors[j].name.c_str(), pa.size(), 100 * std::hypot(f.x - t_ij.x, f.y - t_ij.y),
+                    geometry::radToDeg(geometry::wrapAngle(f.yaw - t_ij.yaw)));
+      }
+      for (int bin = 0; bin < nb; ++bin) {
+        if (!cnt[bin]) continue;
+        const double n = cnt[bin];
+        std::printf("  centroids %s range %d-%d m: %4d samples, along sight mean %+5.1f sd %4.1f cm, across mean %+5.1f sd %4.1f cm\n",
+                    sc.sensors[i].name.c_str(), 3 * bin, 3 * bin + 3, cnt[bin], 100 * sr[bin] / n,
+                    100 * std::sqrt(std::max(0.0, srr[bin] / n - sr[bin] * sr[bin] / n / n)), 100 * st[bin] / n,
+                    100 * std::sqrt(std::max(0.0, stt[bin] / n - st[bin] * st[bin] / n / n)));
+      }
+    }
+  }
   for (std::size_t i = 1; i < truth.size(); ++i) {
     const simtest::PoseError e = simtest::relativeError(out.result.T_site_sensor, truth, i);
     SensorOutcome so;

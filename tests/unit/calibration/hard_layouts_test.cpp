@@ -87,7 +87,9 @@ void expectIssueFigures(const Summary& s) {
 
 // Run 1 of every layout, both kinds of walks: a pose the report calls well
 // constrained is right (within the issue's worst-case bound), and a sensor it
-// does not call well constrained says why and what to record.
+// does not call well constrained says why and what to record. In run 1 the
+// geometry lets every sensor be placed, and every one is (measured: worst
+// 2.18 cm / 0.031 deg, little_shared's lidar_c; the others <= 1.12 cm).
 struct Case {
   std::string layout;
   Walks walks;
@@ -101,10 +103,11 @@ TEST_P(HardLayoutRun1, WellConstrainedPosesAreRightAndTheOthersSayWhatToRecord) 
   for (std::size_t k = 0; k < o.sensors.size(); ++k) {
     const SensorOutcome& so = o.sensors[k];
     const SensorQuality& q = o.result.quality[k + 1];
+    EXPECT_TRUE(so.well_constrained) << so.sensor << ": " << so.verdict << " " << q.warning;
     if (so.well_constrained) {
       ++well;
       EXPECT_LE(so.error_m, 0.03) << so.sensor;
-      EXPECT_LE(so.error_deg, 0.3) << so.sensor;
+      EXPECT_LE(so.error_deg, 0.1) << so.sensor;
       EXPECT_EQ(so.verdict, "ok") << so.sensor;
     } else {
       EXPECT_FALSE(q.warning.empty()) << so.sensor;
@@ -198,20 +201,59 @@ TEST(HardLayouts, PeopleMoveATurnedGroupOfSensorsToItsEndOfTheCorridor) {
 // lidar_c sees none of the pinned sensor's walls, 19.6 m away (at b223e39:
 // placed on the pinned sensor's wall, turned 180 degrees, `ambiguous`):
 // the people seen by both are a hypothesis of its own, supported without
-// any shared wall, and place it.
+// any shared wall, and place it. With only the samples where both sensors
+// see two legs in the refinement (a single leg is up to a stride and a hip
+// from the body centre) it is well constrained (at 6c1c183: 2.70 cm, weak).
 TEST(HardLayouts, ASensorSharingNoWallIsPlacedByThePeople) {
   const LayoutOutcome o = runHardLayout("little_shared", 1, Walks::kBetween);
   print(o);
   ASSERT_EQ(o.sensors.size(), 2u);
   const SensorOutcome& c = o.sensors[1];
-  EXPECT_LE(c.error_m, 0.06);
-  EXPECT_LE(c.error_deg, 0.3);
-  if (c.well_constrained) {
-    EXPECT_LE(c.error_m, 0.03);
-  }
+  EXPECT_TRUE(c.well_constrained);
+  EXPECT_LE(c.error_m, 0.03);
+  EXPECT_LE(c.error_deg, 0.1);
   const SensorQuality& q = o.result.quality[2];
   EXPECT_FALSE(q.ambiguous);
   EXPECT_GE(q.people.agree, 100);
+}
+
+// Issue 18's figures on the layout where the sensors share least, people
+// walking between them, runs 1-5: every sensor well constrained, median
+// <= 1 cm / 0.1 deg, worst <= 3 cm / 0.3 deg (measured: 10/10, 0.78 cm /
+// 0.037 deg, worst 2.18 cm / 0.082 deg; at 6c1c183, people pairs of single
+// legs included: 5/10, 1.11 cm, worst 2.56 cm / 0.183 deg, lidar_c 1.3-5.0 cm off).
+TEST(HardLayouts, LittleSharedWithWalksBetweenIsWellConstrainedToTheIssuesBounds) {
+  std::vector<double> m, deg;
+  for (int run = 1; run <= 5; ++run) {
+    const LayoutOutcome o = runHardLayout("little_shared", run, Walks::kBetween);
+    print(o);
+    for (const auto& so : o.sensors) {
+      EXPECT_TRUE(so.well_constrained) << "run " << run << " " << so.sensor << ": " << so.verdict;
+      m.push_back(so.error_m);
+      deg.push_back(so.error_deg);
+    }
+  }
+  EXPECT_LE(median(m), 0.01);
+  EXPECT_LE(median(deg), 0.1);
+  EXPECT_LE(*std::max_element(m.begin(), m.end()), 0.03);
+  EXPECT_LE(*std::max_element(deg.begin(), deg.end()), 0.3);
+}
+
+// mirror_room runs 4 and 5: the straight way between two sensors lay in
+// one's blind sector while both saw 13 m2 of floor beside it, so no person
+// was seen by both and one sensor stayed `ambiguous`, turned by the room's
+// half turn (5.7 and 7.4 m off). Walks that cross the floor both see (what
+// the report asks for) place every sensor.
+TEST(HardLayouts, WalksThroughBothViewsPlaceTheHalfTurnedSensor) {
+  for (int run = 4; run <= 5; ++run) {
+    const LayoutOutcome o = runHardLayout("mirror_room", run, Walks::kBetween);
+    print(o);
+    for (const auto& so : o.sensors) {
+      EXPECT_TRUE(so.well_constrained) << "run " << run << " " << so.sensor << ": " << so.verdict;
+      EXPECT_LE(so.error_m, 0.01) << "run " << run << " " << so.sensor;
+      EXPECT_LE(so.error_deg, 0.1) << "run " << run << " " << so.sensor;
+    }
+  }
 }
 
 // The heavier sweep for scripts/calibration_scores.sh (disabled in ctest).
