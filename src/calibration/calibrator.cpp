@@ -377,23 +377,54 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
   // linearised problem at the solution: point-to-plane terms for the matched
   // static points (the unsigned distance field's own gradient vanishes on the
   // surface) and the gated centroid pairs, all at their sigma.
+  // The problem is tiny (3 parameters per free sensor), so the information
+  // matrix is assembled here from each term's Jacobian and inverted with an
+  // eigendecomposition: a direction it leaves (near) free (a sensor with no
+  // wall shared in the walls-only case, a corridor's axis) makes only the
+  // sensors involved undetermined, quietly; ceres::Covariance fails for all
+  // of them and logs "near rank deficient" on stderr. The yaw manifold's
+  // tangent is the angle itself, so the ambient Jacobian is the tangent one.
   struct Cov {
-    bool ok = false;
+    std::vector<bool> ok;  ///< per sensor: its pose is determined
     std::vector<int> terms;
     std::vector<Eigen::Matrix3d> c;
   };
   // with_people = false: what the walls alone pin.
   auto covariance = [&](bool with_people) {
     Cov out;
+    out.ok.assign(n, false);
     out.terms.assign(n, 0);
     out.c.assign(n, Eigen::Matrix3d::Zero());
-    ceres::Problem lin;
-    std::vector<int>& lin_terms = out.terms;
+    std::vector<int> col(n, -1);
+    int m = 0;
     for (int i = 0; i < n; ++i) {
-      lin.AddParameterBlock(xy[i].data(), 2);
-      lin.AddParameterBlock(&yaw[i], 1);
-      lin.SetManifold(&yaw[i], angleManifold());
+      if (!fixed[i]) col[i] = 3 * m++;
     }
+    if (m == 0) return out;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * m, 3 * m);
+    // Adds J^T J of one term between sensors i and j (blocks xy_i, yaw_i, xy_j, yaw_j).
+    auto add = [&](ceres::CostFunction* raw, int i, int j) {
+      const std::unique_ptr<ceres::CostFunction> f(raw);
+      const int nr = f->num_residuals();
+      double* params[4] = {xy[i].data(), &yaw[i], xy[j].data(), &yaw[j]};
+      std::vector<double> r(static_cast<std::size_t>(nr)), j0(2 * nr), j1(nr), j2(2 * nr), j3(nr);
+      double* jac[4] = {j0.data(), j1.data(), j2.data(), j3.data()};
+      if (!f->Evaluate(params, r.data(), jac)) return;
+      Eigen::MatrixXd Ji(nr, 3), Jj(nr, 3);
+      for (int k = 0; k < nr; ++k) {
+        Ji.row(k) << j0[2 * k], j0[2 * k + 1], j1[k];
+        Jj.row(k) << j2[2 * k], j2[2 * k + 1], j3[k];
+      }
+      const int ci = col[i], cj = col[j];
+      if (ci >= 0) H.block<3, 3>(ci, ci) += Ji.transpose() * Ji;
+      if (cj >= 0) H.block<3, 3>(cj, cj) += Jj.transpose() * Jj;
+      if (ci >= 0 && cj >= 0) {
+        H.block<3, 3>(ci, cj) += Ji.transpose() * Jj;
+        H.block<3, 3>(cj, ci) += Jj.transpose() * Ji;
+      }
+      ++out.terms[i];
+      ++out.terms[j];
+    };
     const double g = ro.min_visibility_gate_m;
     for (int i = 0; i < n; ++i) {
       for (std::size_t k = 0; k < pts[i].size(); ++k) {
@@ -404,10 +435,7 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
           const Eigen::Vector2d qj = T_j_i * p;
           if (!seesSurface(*models[j], qj, g)) continue;
           const Eigen::Vector2d nj = T_j_i.rotation() * nrm[i][k];
-          lin.AddResidualBlock(pointToPlaneCost(nj, qj, p, ro.point_sigma_m), nullptr, xy[i].data(), &yaw[i],
-                               xy[j].data(), &yaw[j]);
-          ++lin_terms[i];
-          ++lin_terms[j];
+          add(pointToPlaneCost(nj, qj, p, ro.point_sigma_m), i, j);
         }
       }
     }
@@ -416,47 +444,38 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
         if (fixed[l.i] && fixed[l.j]) continue;
         for (const auto& c : l.pairs) {
           if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > ro.min_people_gate_m) continue;
-          lin.AddResidualBlock(centroidPairCost(c.a_i, c.b_j, psigma), nullptr, xy[l.i].data(),
-                               &yaw[l.i], xy[l.j].data(), &yaw[l.j]);
-          ++lin_terms[l.i];
-          ++lin_terms[l.j];
+          add(centroidPairCost(c.a_i, c.b_j, psigma), l.i, l.j);
         }
       }
     }
-    for (int i = 0; i < n; ++i) {
-      if (fixed[i]) {
-        lin.SetParameterBlockConstant(xy[i].data());
-        lin.SetParameterBlockConstant(&yaw[i]);
+    // Pseudo-inverse over the directions with information (eigenvalues
+    // above 1e-12 of the largest, Ceres' default reciprocal condition
+    // number); a sensor with a share of a direction below it is undetermined.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+    const Eigen::VectorXd& lambda = es.eigenvalues();
+    const double lmax = lambda.maxCoeff();
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(3 * m, 3 * m);
+    std::vector<bool> free_dir(n, false);
+    for (int k = 0; k < 3 * m; ++k) {
+      const Eigen::VectorXd v = es.eigenvectors().col(k);
+      if (lmax > 0 && lambda(k) > 1e-12 * lmax) {
+        C += v * v.transpose() / lambda(k);
+        continue;
+      }
+      for (int i = 0; i < n; ++i) {
+        if (col[i] >= 0 && v.segment<3>(col[i]).norm() > 1e-6) free_dir[i] = true;
       }
     }
-    std::vector<std::pair<const double*, const double*>> blocks;
     for (int i = 0; i < n; ++i) {
-      if (fixed[i] || lin_terms[i] == 0) continue;
-      blocks.emplace_back(xy[i].data(), xy[i].data());
-      blocks.emplace_back(xy[i].data(), &yaw[i]);
-      blocks.emplace_back(&yaw[i], &yaw[i]);
-    }
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
-    co.min_reciprocal_condition_number = 1e-12;
-    ceres::Covariance cov(co);
-    out.ok = !blocks.empty() && cov.Compute(blocks, &lin);
-    if (!out.ok) return out;
-    for (int i = 0; i < n; ++i) {
-      if (fixed[i] || lin_terms[i] == 0) continue;
-      double cxx[4], cxy[2], cyy[1];
-      cov.GetCovarianceBlock(xy[i].data(), xy[i].data(), cxx);
-      cov.GetCovarianceBlock(xy[i].data(), &yaw[i], cxy);
-      cov.GetCovarianceBlock(&yaw[i], &yaw[i], cyy);
-      out.c[i] << cxx[0], cxx[1], cxy[0], cxx[2], cxx[3], cxy[1], cxy[0], cxy[1], cyy[0];
+      if (col[i] < 0 || out.terms[i] == 0 || free_dir[i]) continue;
+      out.ok[i] = true;
+      out.c[i] = C.block<3, 3>(col[i], col[i]);
     }
     return out;
   };
   const Cov full = covariance(true);
   const Cov walls = o.use_people ? covariance(false) : full;
   const std::vector<int>& lin_terms = full.terms;
-  const bool cov_ok = full.ok;
   const double max_yaw = geometry::degToRad(o.quality.max_sigma_yaw_deg);
   for (int i = 0; i < n; ++i) {
     SensorQuality& q = res.quality[i];
@@ -474,7 +493,7 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
       q.verdict = "unplaced";
       continue;
     }
-    if (!cov_ok) {
+    if (!full.ok[i]) {
       q.warning = "pose not determined: the information matrix is singular (single wall, corridor or no shared view)";
       continue;
     }
@@ -484,7 +503,7 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
     q.sigma_xy_m = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
     q.weak_direction = es.eigenvectors().col(1);
     q.sigma_yaw_rad = std::sqrt(std::max(0.0, q.covariance(2, 2)));
-    if (walls.ok && walls.terms[i] > 0) {
+    if (walls.ok[i]) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> ew(walls.c[i].topLeftCorner<2, 2>());
       q.walls_sigma_xy_m = std::sqrt(std::max(0.0, ew.eigenvalues()(1)));
       q.walls_weak_direction = ew.eigenvectors().col(1);
