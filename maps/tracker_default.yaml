@@ -39,6 +39,7 @@ lifecycle:
   birth_exclusion_m: 0.35
   beside_distance_m: 0.5          # a weak detection this close to a confirmed track is its (0 = off)
   beside_confirm_likelihood: 0.65 # weak: below this (a lone leg scores <= 0.6)
+  beside_attached: true           # and a weak one right beside a nearer cluster of its scan (no free space between) that is beside one
   static_support_hits: 6          # detections in a row on static structure (evidence grid): deleted (0 = off)
   unseen_free_needs_motion: true  # born where space was never seen free: must move to be confirmed
 smoothing:

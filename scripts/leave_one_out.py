@@ -39,6 +39,7 @@ THRESHOLDS = {
                           lambda v: "lifecycle:\n  beside_distance_m: %g\n" % v),
     "confirm_min_travel_m": (0.3, [0.0, 0.15, 0.3, 0.5], "tracker",
                              lambda v: "lifecycle:\n  confirm_min_travel_m: %g\n" % v),
+    "attached_gap_beams": (3, [-1, 0, 1, 3, 6], "detector", lambda v: "attached_gap_beams: %d\n" % v),
     "range_limit_margin_m": (0.05, [0.0, 0.05, 0.1, 0.2], "detector",
                              lambda v: "range_limit_margin_m: %g\nrange_limit_margin_rel: %g\n" % (v, 0.01 if v else 0.0)),
 }

@@ -21,6 +21,18 @@ struct Detection {
   /// there when the site was empty, so a person however long it stays
   /// (the tracker asks no travel of it). Not sent over LCM.
   bool off_reference = false;
+  /// One of its clusters (its only one, or one of its two legs) ends where
+  /// another moving cluster, not its own, begins right beside it in the scan
+  /// and nearer to the sensor (between them at most
+  /// DetectorOptions::attached_gap_beams beams without a return, no beam seen
+  /// through to the background): no free space separates the two, so it was
+  /// not seen whole: part of one outline with that cluster (a bag, a trolley,
+  /// the far side of a walker's outline) or someone half hidden behind it.
+  /// attached_to_m: the nearer cluster's centroid, sensor frame [m]. Set by
+  /// DetectionPipeline for detections made the way clusterDetection and
+  /// legPairDetection make them (heuristic, trees); not sent over LCM.
+  bool attached = false;
+  Eigen::Vector2d attached_to_m{0, 0};
 };
 
 struct SensorDetections {

@@ -30,6 +30,7 @@ DetectorOptions DetectorOptions::fromMap(StrictMap& m) {
   o.absorbed_shape = m.get<bool>("absorbed_shape", o.absorbed_shape);
   o.absorbed_free_m = m.get<double>("absorbed_free_m", o.absorbed_free_m);
   o.absorbed_min_likelihood = m.get<double>("absorbed_min_likelihood", o.absorbed_min_likelihood);
+  o.attached_gap_beams = m.get<int>("attached_gap_beams", o.attached_gap_beams);
   o.learned.model = m.get<std::string>("model", o.learned.model);
   o.learned.min_score = m.get<double>("min_score", o.learned.min_score);
   o.learned.leg_centre_offset_m = m.get<double>("leg_centre_offset_m", o.learned.leg_centre_offset_m);
@@ -93,6 +94,8 @@ void DetectorOptions::validate(const std::string& where) const {
     throw ConfigError(where + ": range_limit_margin_m must be >= 0 and range_limit_margin_rel in [0, 0.5)");
   if (!(absorbed_free_m > 0.0) || !(absorbed_min_likelihood >= 0.0 && absorbed_min_likelihood <= 1.0))
     throw ConfigError(where + ": absorbed_free_m must be > 0 and absorbed_min_likelihood in [0, 1]");
+  if (attached_gap_beams < -1 || attached_gap_beams > 16)
+    throw ConfigError(where + ": attached_gap_beams must be in [-1, 16] (-1 = off)");
   background.validate(where + ": background");
   evidence.validate(where);
   cluster.validate(where + ": cluster");
@@ -158,6 +161,69 @@ void markOffReference(std::vector<Detection>& dets, const sensors::Scan& scan, c
     d.off_reference = total > 0 && 2 * off >= total;
   }
 }
+/// Detection::attached: a detection one of whose clusters ends, past at
+/// most `gap` beams without a return, on a return of another cluster that
+/// is nearer to the sensor than that end and not part of the detection. A
+/// one-cluster detection has its cluster's point count and width and lies
+/// near its centroid; a two-leg one has the two clusters' point counts and
+/// lies near their midpoint (the detectors' own leg pairing).
+void markAttached(std::vector<Detection>& dets, const std::vector<Cluster>& clusters, const sensors::Scan& scan,
+                  int gap) {
+  if (gap < 0 || clusters.size() < 2 || dets.empty()) return;
+  const int n = static_cast<int>(scan.size());
+  const int m = static_cast<int>(clusters.size());
+  // Clusters come in scan order: the return past cluster k's end (beam
+  // `end`, walking `step`) can only be the first beam of its neighbour in
+  // that order. That neighbour when it is nearer than the end and not
+  // `other`, else -1 (a background return: free space between; none; a
+  // cluster too small to keep).
+  auto host = [&](int k, int other, int end, int step) {
+    const int j = k + step;
+    if (j < 0 || j >= m || j == other) return -1;
+    const Cluster& c = clusters[static_cast<std::size_t>(j)];
+    if (c.beams.empty()) return -1;
+    int i = end + step;
+    for (int skipped = 0; i >= 0 && i < n && !scan.isReturn(static_cast<std::size_t>(i)) && skipped < gap; ++skipped)
+      i += step;
+    if (i != (step > 0 ? c.beams.front() : c.beams.back())) return -1;
+    return scan.ranges_m[static_cast<std::size_t>(i)] < scan.ranges_m[static_cast<std::size_t>(end)] ? j : -1;
+  };
+  auto cut = [&](int k, int other) {
+    const Cluster& c = clusters[static_cast<std::size_t>(k)];
+    if (c.beams.empty()) return -1;
+    const int j = host(k, other, c.beams.front(), -1);
+    return j >= 0 ? j : host(k, other, c.beams.back(), +1);
+  };
+  auto mark = [&](Detection& d, int j) {
+    d.attached = true;
+    d.attached_to_m = clusters[static_cast<std::size_t>(j)].centroid;
+  };
+  for (Detection& d : dets) {
+    bool found = false;
+    for (int k = 0; k < m && !found; ++k) {
+      const Cluster& c = clusters[static_cast<std::size_t>(k)];
+      if (c.npoints() != d.npoints || c.width_m != d.width_m || (c.centroid - d.position_m).norm() > 0.2) continue;
+      found = true;
+      if (const int j = cut(k, -1); j >= 0) mark(d, j);
+    }
+    // Two legs: at the midpoint of their clusters (each within a leg pairing
+    // distance of it), their point counts summed.
+    for (int a = 0; a < m && !found; ++a) {
+      const Cluster& ca = clusters[static_cast<std::size_t>(a)];
+      if (ca.npoints() >= d.npoints || (ca.centroid - d.position_m).norm() > 1.0) continue;
+      for (int b = a + 1; b < m && !found; ++b) {
+        const Cluster& cb = clusters[static_cast<std::size_t>(b)];
+        if (ca.npoints() + cb.npoints() != d.npoints || (0.5 * (ca.centroid + cb.centroid) - d.position_m).norm() > 0.1)
+          continue;
+        found = true;
+        int j = cut(a, b);
+        if (j < 0) j = cut(b, a);
+        if (j >= 0) mark(d, j);
+      }
+    }
+  }
+}
+
 /// Neither neighbour of the cluster (the first returns outside it) lies
 /// within `free_m` behind it or in front of it: it stands free of walls.
 bool standsFree(const Cluster& c, const sensors::Scan& scan, double free_m) {
@@ -277,6 +343,7 @@ SensorDetections DetectionPipeline::process(const sensors::Scan& scan) {
   out.seq = scan.seq;
   out.detections = detector_->detect(clusters_, ctx);
   if (reference_) markOffReference(out.detections, scan, moving_, off_ref_);
+  markAttached(out.detections, clusters_, scan, options_.attached_gap_beams);
   absorbed_detections_.clear();
   if (look_absorbed) {
     std::vector<Cluster> free;

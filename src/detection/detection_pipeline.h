@@ -63,6 +63,11 @@ struct DetectorOptions {
   bool absorbed_shape = false;
   double absorbed_free_m = 0.3;
   double absorbed_min_likelihood = 0.65;
+  /// Detection::attached: a cluster of the detection whose end, past at
+  /// most this many beams without a return, meets a nearer moving cluster
+  /// (-1 = off). 3: the counting examples' 512-beam sensor repeats each
+  /// range over 3 beams, so 3 no-returns are one missing measurement.
+  int attached_gap_beams = 3;
   mapping::BackgroundOptions background;
   /// The site's evidence grid (mapping/evidence_grid.h), kept by the
   /// tracker pipeline from every sensor: returns on static structure are

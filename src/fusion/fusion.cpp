@@ -15,6 +15,8 @@ tracking::Measurement toSiteFrame(const detection::Detection& d, const geometry:
   m.sensor = sensor_index;
   m.likelihood = d.likelihood;
   m.by_shape = d.off_reference;
+  m.attached = d.attached;
+  if (d.attached) m.attached_to_m = T * d.attached_to_m;
   return m;
 }
 

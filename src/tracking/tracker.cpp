@@ -181,7 +181,12 @@ struct Tracker::Impl {
   /// one. A second person there is born once the detector sees them whole.
   bool claimedByEstablished(const Measurement& m, int64_t t_ns) const {
     const auto& L = opt.lifecycle;
-    if (L.beside_distance_m <= 0.0 || m.likelihood >= L.beside_confirm_likelihood) return false;
+    if (L.beside_distance_m <= 0.0) return false;
+    // Cut by a nearer cluster of its scan, no free space between: not seen
+    // whole, the outline of whoever that cluster belongs to.
+    if (L.beside_attached && m.attached && nearestFreshEstablished(m.attached_to_m, t_ns) < L.beside_distance_m)
+      return true;
+    if (m.likelihood >= L.beside_confirm_likelihood) return false;
     return nearestFreshEstablished(m.z_m, t_ns) < L.beside_distance_m;
   }
 

@@ -39,6 +39,12 @@ struct Measurement {
   /// with a reference the site was seen empty there, without one two sides
   /// saw a person's shape; a wall is neither.
   bool by_shape = false;
+  /// Part of one outline with another cluster of the same scan, right beside
+  /// it and nearer to the sensor, no free space between
+  /// (detection::Detection::attached); attached_to_m that cluster's centroid
+  /// (site frame) [m].
+  bool attached = false;
+  Eigen::Vector2d attached_to_m{0, 0};
 };
 
 /// Everything observed at one instant.

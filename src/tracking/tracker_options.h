@@ -122,6 +122,17 @@ struct LifecycleOptions {
   double beside_distance_m = 0.5;
   /// The heuristic detector's lone legs score at most single_leg_factor (0.6).
   double beside_confirm_likelihood = 0.65;
+  /// A detection cut by another cluster of its scan (Measurement::attached:
+  /// right beside it, nearer to the sensor, no free space between), whatever
+  /// its likelihood, is claimed like a weak one when that cluster lies
+  /// within beside_distance_m of a confirmed track seen just now: it was not
+  /// seen whole, and it is part of that person's outline however far its own
+  /// centroid is. counting_example8: a flat segment 0.03 m deep just beyond
+  /// a walker's outline (0.5-0.6 m from the walker's track, as a lone leg or
+  /// paired with a sliver of the walker's outline into "two legs") gave a
+  /// fifth track for 4 people. A person half hidden behind a tracked one is
+  /// born once seen without the cut.
+  bool beside_attached = true;
   /// With the site's evidence grid (Tracker::setStaticEvidence): a track
   /// whose last static_support_hits detections all lay on static structure
   /// (a surface that is always there) loses its support and is deleted: it

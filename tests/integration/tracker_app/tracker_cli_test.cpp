@@ -69,9 +69,10 @@ TEST(TrackerCliTest, CountingExamplesUniqueTracksMatchLabels) {
     EXPECT_LE(std::abs(got - n), 1) << bag;
     EXPECT_LT(jsonNumber(r.summary, "max_on_static_s"), 1.0) << bag << ": a track sat on static structure";
   }
-  // Issue 5: +-1 on all 8 (above) and exact on >= 6. Today exact on 7;
-  // example 8 counts 5 for 4 people (docs/tracking.md).
-  EXPECT_GE(exact, 6);
+  // Issue 5: +-1 on all 8 (above) and exact on >= 6; issue 13: exact on all
+  // 8. Before lifecycle.beside_attached example 8 counted 5 for 4 people
+  // (docs/tracking.md, "Outlines cut by a tracked person").
+  EXPECT_EQ(exact, 8);
 }
 
 TEST(TrackerCliTest, NoTrackSitsOnStaticStructureInStaticSensorRecordings) {

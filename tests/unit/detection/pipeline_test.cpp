@@ -109,6 +109,47 @@ TEST(Pipeline, TwoPeopleSideBySideAreTwoDetections) {
   }
 }
 
+TEST(Pipeline, ASurfaceCutByANearerClusterIsAttachedToIt) {
+  // A body 3 m away and a flat board 0.5 m behind it to one side: the beams
+  // past the body's edge end on the board (attached: no free space between,
+  // the board's end hidden by the body); moved 0.1 m farther out, beams
+  // between them reach the wall behind (free space: not attached).
+  for (const double start_y : {0.1, 0.34}) {
+    Scene s;
+    DetectionPipeline p("synthetic", site::MountHeight::kTorso);
+    s.learn(p, 10);
+    SyntheticScene scene = s.room;
+    scene.circles.push_back({{3.0, 0.0}, 0.2});
+    scene.walls.push_back({{3.5, start_y}, {3.5, start_y + 0.3}});
+    const auto d = p.process(s.next(scene));
+    const Detection* board = nullptr;
+    const Detection* body = nullptr;
+    for (const auto& det : d.detections) {
+      if (det.position_m.x() > 3.3) board = &det;
+      if ((det.position_m - Eigen::Vector2d(3.0, 0.0)).norm() < 0.2) body = &det;
+    }
+    ASSERT_NE(board, nullptr) << start_y;
+    ASSERT_NE(body, nullptr) << start_y;
+    EXPECT_FALSE(body->attached) << "the nearer one is not cut by the board";
+    if (start_y < 0.2) {
+      EXPECT_TRUE(board->attached);
+      EXPECT_LT((board->attached_to_m - Eigen::Vector2d(2.85, 0.0)).norm(), 0.15) << "the body's cluster";
+    } else {
+      EXPECT_FALSE(board->attached) << "the wall seen between them";
+    }
+  }
+  // Off.
+  DetectorOptions off;
+  off.attached_gap_beams = -1;
+  Scene s;
+  DetectionPipeline p("synthetic", site::MountHeight::kTorso, off);
+  s.learn(p, 10);
+  SyntheticScene scene = s.room;
+  scene.circles.push_back({{3.0, 0.0}, 0.2});
+  scene.walls.push_back({{3.5, 0.1}, {3.5, 0.4}});
+  for (const auto& det : p.process(s.next(scene)).detections) EXPECT_FALSE(det.attached);
+}
+
 TEST(Pipeline, PeopleFarAwayAreNotMerged) {
   // Two people 0.7 m apart at 7 m: the beam gap is 6 cm there; a fixed
   // 0.10 m split would still hold, but sparse far legs must not be lost.

@@ -379,6 +379,40 @@ TEST(TrackerTest, LoneLegBesideATrackedPersonIsTheirs) {
   EXPECT_EQ(confirmedBeside(opt, 0.42, 0.6), 2);
 }
 
+/// As confirmedBeside, but the second detection is attached in its scan to
+/// a nearer cluster (Measurement::attached) at `host_m` to the person's side.
+int64_t confirmedAttached(const TrackerOptions& opt, double beside_m, double host_m, double lik, bool attached) {
+  Tracker tr(opt);
+  for (int k = 0; k < 40; ++k) {
+    MeasurementBatch b = batch(k * 100 * kMs, {{0.1 * k, 0.0}});
+    if (k >= 5) {
+      MeasurementBatch side = batch(k * 100 * kMs, {{0.1 * k, beside_m}});
+      Measurement m = side.measurements[0];
+      m.likelihood = lik;
+      m.attached = attached;
+      m.attached_to_m = Eigen::Vector2d(0.1 * k, host_m);
+      b.measurements.push_back(m);
+    }
+    tr.update(b);
+  }
+  return tr.stats().confirmed_ever;
+}
+
+TEST(TrackerTest, DetectionCutByATrackedPersonsOutlineIsTheirs) {
+  TrackerOptions opt;
+  // counting_example8: a flat segment 0.53 m beyond a walker's track, cut
+  // by the walker's own cluster (no free space between): one person,
+  // whether the segment scores as a lone leg or is paired into two legs.
+  EXPECT_EQ(confirmedAttached(opt, 0.75, 0.2, 0.6, true), 1);
+  EXPECT_EQ(confirmedAttached(opt, 0.75, 0.2, 1.0, true), 1);
+  // Not attached, or attached to a cluster nobody tracks: someone else.
+  EXPECT_EQ(confirmedAttached(opt, 0.75, 0.2, 0.6, false), 2);
+  EXPECT_EQ(confirmedAttached(opt, 0.75, 0.65, 0.6, true), 2);
+  // Off: as before the option.
+  opt.lifecycle.beside_attached = false;
+  EXPECT_EQ(confirmedAttached(opt, 0.75, 0.2, 0.6, true), 2);
+}
+
 TEST(TrackerTest, FarDetectionOutsideTheGateStartsANewTrack) {
   TrackerOptions opt;
   Tracker tr(opt);
