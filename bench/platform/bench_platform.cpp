@@ -16,6 +16,7 @@
 #include <ctime>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,26 @@ struct Variant {
       make;
 };
 
+/// The scan matcher's options every variant uses (--scan-matching KEY=VALUE changes one).
+platform::ScanMatchingOptions g_sm;
+
+void setScanMatchingOption(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) throw std::runtime_error("--scan-matching wants KEY=VALUE, not '" + kv + "'");
+  const std::string k = kv.substr(0, eq);
+  const double v = std::stod(kv.substr(eq + 1));
+  if (k == "map_cell_m") g_sm.map_cell_m = v;
+  else if (k == "map_min_hits") g_sm.map_min_hits = static_cast<int>(v);
+  else if (k == "map_keep_radius_m") g_sm.map_keep_radius_m = v;
+  else if (k == "local_map_keyframes") g_sm.local_map_keyframes = static_cast<int>(v);
+  else if (k == "keyframe_distance_m") g_sm.keyframe_distance_m = v;
+  else if (k == "keyframe_angle_deg") g_sm.keyframe_angle_deg = v;
+  else if (k == "point_spacing_m") g_sm.point_spacing_m = v;
+  else if (k == "min_goodness") g_sm.min_goodness = v;
+  else if (k == "icp_smallest_threshold_m") g_sm.icp_smallest_threshold_m = v;
+  else throw std::runtime_error("--scan-matching: unknown option '" + k + "'");
+}
+
 /// Scan matching alone over a real recording's scans of `topic`.
 int benchRecording(const std::string& path, const std::string& topic, const std::string& range_image, int from) {
   sensors::SourceOptions so;
@@ -62,7 +83,7 @@ int benchRecording(const std::string& path, const std::string& topic, const std:
     std::fprintf(stderr, "bench_platform: no scans of %s in %s\n", topic.c_str(), path.c_str());
     return 1;
   }
-  platform::ScanMatchingPoseProvider p({}, std::nullopt, nullptr);
+  platform::ScanMatchingPoseProvider p(g_sm, std::nullopt, nullptr);
   std::vector<double> cpu, good;
   int64_t poor = 0, returns = 0;
   for (const auto& sc : scans) {
@@ -102,7 +123,7 @@ int benchRecording(const std::string& path, const std::string& topic, const std:
 int benchMain(int argc, char** argv) {
   int run0 = 1, run1 = 5, from = 0;
   double duration = 0;
-  std::string recording, topic, range_image;
+  std::string recording, topic, range_image, only;
   for (int i = 1; i < argc; ++i) {
     const bool has = i + 1 < argc;
     if (!std::strcmp(argv[i], "--runs") && has) std::sscanf(argv[++i], "%d-%d", &run0, &run1);
@@ -111,8 +132,10 @@ int benchMain(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--topic") && has) topic = argv[++i];
     else if (!std::strcmp(argv[i], "--range-image") && has) range_image = argv[++i];
     else if (!std::strcmp(argv[i], "--from") && has) from = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--scan-matching") && has) setScanMatchingOption(argv[++i]);
+    else if (!std::strcmp(argv[i], "--only") && has) only = argv[++i];
     else {
-      std::fprintf(stderr, "bench_platform: unknown or incomplete argument '%s' (--runs A-B, --duration S, --recording BAG --topic T [--range-image PNG [--from SCAN]])\n", argv[i]);
+      std::fprintf(stderr, "bench_platform: unknown or incomplete argument '%s' (--runs A-B, --duration S, --recording BAG --topic T [--range-image PNG [--from SCAN]], --scan-matching KEY=VALUE, --only VARIANT-SUBSTRING)\n", argv[i]);
       return 2;
     }
   }
@@ -124,13 +147,13 @@ int benchMain(int argc, char** argv) {
       {"scan matching + odometry prior", true,
        [](const sim::SimOutput& s, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider> o)
            -> std::unique_ptr<platform::PoseProvider> {
-         return std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+         return std::make_unique<platform::ScanMatchingPoseProvider>(g_sm,
                                                                      s.scenario.platform.poseAt(0), std::move(o));
        }},
       {"scan matching alone", false,
        [](const sim::SimOutput& s, const mapping::StaticMap&, std::unique_ptr<platform::OdometryPoseProvider>)
            -> std::unique_ptr<platform::PoseProvider> {
-         return std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+         return std::make_unique<platform::ScanMatchingPoseProvider>(g_sm,
                                                                      s.scenario.platform.poseAt(0), nullptr);
        }},
       {"map + odometry", true,
@@ -144,7 +167,7 @@ int benchMain(int argc, char** argv) {
            -> std::unique_ptr<platform::PoseProvider> {
          return std::make_unique<platform::MapLocalizationProvider>(
              m, platform::MapLocalizationOptions{}, std::nullopt,
-             std::make_unique<platform::ScanMatchingPoseProvider>(platform::ScanMatchingOptions{},
+             std::make_unique<platform::ScanMatchingPoseProvider>(g_sm,
                                                                   s.scenario.platform.poseAt(0), nullptr));
        }},
   };
@@ -161,6 +184,7 @@ int benchMain(int argc, char** argv) {
     std::vector<geometry::Pose2> mounts;
     for (const auto& s : out.site.sensors) mounts.push_back(s.poseOrIdentity());
     for (const auto& v : variants) {
+      if (!only.empty() && v.name.find(only) == std::string::npos) continue;
       auto odo = std::make_unique<platform::OdometryPoseProvider>(platform::OdometryInterpolationOptions{},
                                                                   sc.platform.poseAt(0), "sim odometry");
       for (const auto& o : out.odometry) {

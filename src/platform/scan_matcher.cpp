@@ -1,7 +1,9 @@
 #include "platform/scan_matcher.h"
 
+#include <cmath>
 #include <ctime>
 #include <map>
+#include <unordered_map>
 
 #include "common/time.h"
 #include "mrpt_module/client.h"
@@ -25,27 +27,82 @@ struct ScanMatchingPoseProvider::Impl {
     geometry::Pose2 T_site_platform;
     std::vector<Eigen::Vector2d> points_site;
   };
+  /// A cell of the persistent map: the point it was first seen at, in how
+  /// many keyframes it was seen.
+  struct Cell {
+    float x = 0, y = 0;
+    int hits = 0;
+    int64_t last_keyframe = -1;
+  };
   /// One local map per sensor: each sensor's scans are matched with its own
-  /// recent keyframes (two lasers' views of one scene, each matched with the
-  /// other's, were seen to pull a platform half a metre apart).
+  /// keyframes and persistent map (two lasers' views of one scene, each
+  /// matched with the other's, were seen to pull a platform half a metre apart).
   struct LocalMap {
     std::deque<Keyframe> keyframes;
     mrpt_module::PointMap local_map;
     bool map_dirty = true;
     std::optional<geometry::Pose2> last_keyframe_pose;
-    void rebuild();
+    std::unordered_map<uint64_t, Cell> cells;  ///< persistent map (map_cell_m > 0)
+    int64_t keyframes_added = 0;
+    void addKeyframe(Keyframe k, const ScanMatchingOptions& o);
+    void rebuild(const ScanMatchingOptions& o);
   };
   std::map<int, LocalMap> maps;
 };
 
-void ScanMatchingPoseProvider::Impl::LocalMap::rebuild() {
+namespace {
+uint64_t cellKey(double x, double y, double cell_m) {
+  const auto ix = static_cast<int64_t>(std::floor(x / cell_m)), iy = static_cast<int64_t>(std::floor(y / cell_m));
+  return (static_cast<uint64_t>(static_cast<uint32_t>(ix)) << 32) | static_cast<uint32_t>(iy);
+}
+}  // namespace
+
+void ScanMatchingPoseProvider::Impl::LocalMap::addKeyframe(Keyframe k, const ScanMatchingOptions& o) {
+  const int64_t id = keyframes_added++;
+  if (o.map_cell_m > 0.0) {
+    for (const auto& p : k.points_site) {
+      Cell& c = cells[cellKey(p.x(), p.y(), o.map_cell_m)];
+      if (c.hits == 0) {
+        c.x = static_cast<float>(p.x());
+        c.y = static_cast<float>(p.y());
+      }
+      if (c.last_keyframe != id) {
+        ++c.hits;
+        c.last_keyframe = id;
+      }
+    }
+    // Memory stays bounded by the area around the platform.
+    if (id % 64 == 63) {
+      const double r2 = o.map_keep_radius_m * o.map_keep_radius_m;
+      const Eigen::Vector2d at = k.T_site_platform.translation();
+      for (auto it = cells.begin(); it != cells.end();)
+        it = (Eigen::Vector2d(it->second.x, it->second.y) - at).squaredNorm() > r2 ? cells.erase(it) : std::next(it);
+    }
+  }
+  keyframes.push_back(std::move(k));
+  while (static_cast<int>(keyframes.size()) > o.local_map_keyframes) keyframes.pop_front();
+  map_dirty = true;
+}
+
+void ScanMatchingPoseProvider::Impl::LocalMap::rebuild(const ScanMatchingOptions& o) {
   if (!map_dirty) return;
   std::size_t n = 0;
   for (const auto& k : keyframes) n += k.points_site.size();
   std::vector<float> xy;
-  xy.reserve(2 * n);
+  xy.reserve(2 * (n + cells.size()));
+  const bool persistent = o.map_cell_m > 0.0;
+  if (persistent)
+    for (const auto& [key, c] : cells)
+      if (c.hits >= o.map_min_hits) {
+        xy.push_back(c.x);
+        xy.push_back(c.y);
+      }
   for (const auto& k : keyframes)
     for (const auto& p : k.points_site) {
+      if (persistent) {
+        const auto it = cells.find(cellKey(p.x(), p.y(), o.map_cell_m));
+        if (it != cells.end() && it->second.hits >= o.map_min_hits) continue;  // held by the map
+      }
       xy.push_back(static_cast<float>(p.x()));
       xy.push_back(static_cast<float>(p.y()));
     }
@@ -142,7 +199,7 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
   geometry::Pose2 pose = prior;
   Impl::LocalMap& lm = impl_->maps[sensor];
   if (!lm.keyframes.empty() && static_cast<int>(pts.size()) >= options_.min_points) {
-    lm.rebuild();
+    lm.rebuild(options_);
     std::vector<float> xy;
     xy.reserve(2 * pts.size());
     for (const auto& p : pts) {
@@ -199,9 +256,7 @@ void ScanMatchingPoseProvider::addScan(int sensor, const sensors::Scan& scan, co
       k.points_site.push_back(q);
       prev = q;
     }
-    lm.keyframes.push_back(std::move(k));
-    while (static_cast<int>(lm.keyframes.size()) > options_.local_map_keyframes) lm.keyframes.pop_front();
-    lm.map_dirty = true;
+    lm.addKeyframe(std::move(k), options_);
     lm.last_keyframe_pose = pose;
   }
   // How sure this step is, and whether the ego-motion is measured at all.

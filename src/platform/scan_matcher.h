@@ -1,7 +1,8 @@
 #pragma once
 /// @file Ego-motion from the scans themselves: each scan is aligned with
-/// MRPT's ICP (mrpt::slam::CICP) against a local map of the last keyframes
-/// (scan-to-local-map; the first scans against each other), starting from a
+/// MRPT's ICP (mrpt::slam::CICP) against a map of its sensor's keyframes (a
+/// persistent cell map of the structure seen twice, filled in by the last
+/// keyframes; the first scans against each other), starting from a
 /// prior: wheel odometry's motion since the last scan when there is
 /// odometry (the match then corrects its drift and slip), else a constant
 /// velocity. A match that explains too few points is not trusted: the pose
@@ -24,6 +25,18 @@ struct ScanMatchingOptions {
   double keyframe_distance_m = 0.20;
   double keyframe_angle_deg = 8.0;
   int local_map_keyframes = 10;       ///< keyframes in the local map
+  /// Persistent map: every keyframe's points are also counted on a grid of
+  /// map_cell_m cells (per sensor); a cell seen in map_min_hits keyframes
+  /// keeps the point it was first seen at and stays in the map the scans are
+  /// matched with (within map_keep_radius_m of the platform), so structure is
+  /// held where it was first seen instead of handed on from keyframe to
+  /// keyframe (each hand-on adds the match's error: the drift of scan-to-
+  /// recent-keyframes matching). The recent keyframes' points fill in the
+  /// cells seen fewer times (what just came into view); a cell hit once, as
+  /// a passer-by's legs are, never becomes map. 0 = off (recent keyframes only) [m].
+  double map_cell_m = 0.03;
+  int map_min_hits = 2;
+  double map_keep_radius_m = 40.0;
   double point_spacing_m = 0.04;      ///< scan points closer than this to the last kept one are dropped
   double max_range_m = 30.0;          ///< returns beyond are not matched
   int min_points = 30;                ///< fewer points: no match (prior only)

@@ -1,7 +1,8 @@
 // Issue 14's platform pose targets on the simulated robot (laflector-sim
 // --scenario robot): <= 5 cm / 1 deg median with odometry, <= 10 cm / 2 deg
-// with scan matching alone. Runs 1 (one laser) and 4 (front + rear) here;
-// every run's figures: build/bench/bench_platform (docs/platform.md).
+// with scan matching alone. Runs 1 (one laser), 4 (front + rear) and 5
+// (front + rear, clockwise: 6.8 cm with odometry before the persistent map)
+// here; every run's figures: build/bench/bench_platform (docs/platform.md).
 
 #include <cstdio>
 #include <cstdlib>
@@ -63,13 +64,19 @@ TEST_P(RobotScenario, PlatformPoseWithinTheTargets) {
               "odometry median %.3f m %.2f deg (max %.3f m); scan matching alone median %.3f m %.2f deg (max %.3f m)\n",
               GetParam(), out.scans.size(), odo.median_m, odo.median_deg, odo.max_m, with.median_m, with.median_deg,
               with.max_m, alone.median_m, alone.median_deg, alone.max_m);
-  EXPECT_LE(with.median_m, 0.05);
-  EXPECT_LE(with.median_deg, 1.0);
-  EXPECT_LE(alone.median_m, 0.10);
-  EXPECT_LE(alone.median_deg, 2.0);
+  // Targets 5 cm / 1 deg and 10 cm / 2 deg; measured (persistent map,
+  // ScanMatchingOptions::map_cell_m 0.03) 0.4-0.6 cm / 0.04-0.06 deg median
+  // and 1.8-2.3 cm max on these runs, with and without odometry (before:
+  // 3.1-6.8 cm median, 27 cm max).
+  EXPECT_LE(with.median_m, 0.02);
+  EXPECT_LE(with.median_deg, 0.2);
+  EXPECT_LE(with.max_m, 0.06);
+  EXPECT_LE(alone.median_m, 0.02);
+  EXPECT_LE(alone.median_deg, 0.2);
+  EXPECT_LE(alone.max_m, 0.06);
 }
 
-INSTANTIATE_TEST_SUITE_P(Runs, RobotScenario, ::testing::Values(1, 4));
+INSTANTIATE_TEST_SUITE_P(Runs, RobotScenario, ::testing::Values(1, 4, 5));
 
 }  // namespace
 }  // namespace laflector

@@ -66,9 +66,11 @@ TEST(ScanMatching, AloneFollowsTheRobotThroughAFurnishedRoom) {
               "CPU per scan median %.2f ms\n",
               e.median_m, e.median_deg, e.max_m, e.max_deg, static_cast<long long>(p.matched()),
               static_cast<long long>(p.rejected()), cpu[cpu.size() / 2]);
-  EXPECT_LT(e.median_m, 0.10);
-  EXPECT_LT(e.median_deg, 2.0);
-  EXPECT_LT(e.max_m, 0.25);
+  // Measured 0.2 cm / 0.01 deg median, 1.0 cm max (recent keyframes only,
+  // map_cell_m 0: 1.1 cm / 0.17 deg, 1.9 cm max).
+  EXPECT_LT(e.median_m, 0.01);
+  EXPECT_LT(e.median_deg, 0.1);
+  EXPECT_LT(e.max_m, 0.03);
   EXPECT_GT(p.matched(), static_cast<int64_t>(run.scans.size()) - 5);
 }
 
@@ -89,10 +91,12 @@ TEST(ScanMatching, CorrectsDriftingWheelOdometry) {
   std::printf("odometry alone (5%% scale, 0.03 rad/s yaw bias): max %.3f m %.2f deg; with scan matching: median %.3f m "
               "%.2f deg, max %.3f m %.2f deg\n",
               eo.max_m, eo.max_deg, e.median_m, e.median_deg, e.max_m, e.max_deg);
+  // Measured 0.3 cm / 0.01 deg median, 1.0 cm max (map_cell_m 0: 1.7 cm /
+  // 0.30 deg, 2.8 cm max).
   EXPECT_GT(eo.max_m, 0.4);
-  EXPECT_LT(e.median_m, 0.05);
-  EXPECT_LT(e.median_deg, 1.0);
-  EXPECT_LT(e.max_m, 0.15);
+  EXPECT_LT(e.median_m, 0.01);
+  EXPECT_LT(e.median_deg, 0.1);
+  EXPECT_LT(e.max_m, 0.03);
 }
 
 TEST(ScanMatching, EmptyScansFollowThePriorAndAreCounted) {
