@@ -42,6 +42,7 @@ lifecycle:
   beside_attached: true           # and a weak one right beside a nearer cluster of its scan (no free space between) that is beside one
   static_support_hits: 6          # detections in a row on static structure (evidence grid): deleted (0 = off)
   unseen_free_needs_motion: true  # born where space was never seen free: must move to be confirmed
+  recall_window_s: -1             # identity of a track deleted unseen, taken back in its gate this long after (-1: 4 s = max_unseen_occluded_s on a moving platform, off on a static site; 0 = off)
 smoothing:
   lag_s: 3.0                      # offline output: fixed-lag smoother (laflector-tracker --no-smooth: online)
   drop_unresolved_hidden: true    # offline: no occluded rows for a track that ended before it was seen again

@@ -11,7 +11,9 @@
 #                                                          robot_empty: the confirmed tracks (there should be none)
 #   scripts/tracker_scores.sh person_following             ../shared/data/ros1/person_following_outdoor.bag.zip (a
 #                                                          moving laser, no odometry: scan matching), scored in the
-#                                                          laser frame against its labels
+#                                                          laser frame against its labels, then against each half
+#                                                          (labels before / from 360 s after the first one: the
+#                                                          development and validation halves, docs/platform.md)
 #   scripts/tracker_scores.sh [--seed S] trajectories     every ../shared/data/trajectories/*_obsmat.txt,
 #                                                          its densest 60 s, 4 LiDARs (+ one window of
 #                                                          seq_hotel where three people stand throughout)
@@ -96,6 +98,26 @@ print("%-26s %-8s followed person in %.1f %% of %d labelled scans, %d identity c
          j["motp_m"], j["unmatched_tracks"], j["scored_span_s"], 60.0 * j["unmatched_tracks"] / j["scored_span_s"],
          float(sys.argv[4]) - float(sys.argv[3])))
 EOF2
+    python3 - "$labels" "$d/labels_half1.csv" "$d/labels_half2.csv" << 'EOF3'
+import sys
+rows = [l for l in open(sys.argv[1]) if l.strip()]
+t0 = int(rows[0].split(",")[0])
+with open(sys.argv[2], "w") as a, open(sys.argv[3], "w") as b:
+    for l in rows:
+        (a if int(l.split(",")[0]) - t0 < 360 * 10**9 else b).write(l)
+EOF3
+    for h in 1 2; do
+      "$bin/laflector-eval" --gt-labels "$d/labels_half$h.csv" --tracks "$d/tracks.csv" --platform-poses "$d/poses.csv" \
+        --json "$d/eval_half$h.json" --quiet
+      python3 - "$d/eval_half$h.json" "$h" << 'EOF4'
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["persons"][0]
+print("  %s half: %.1f %% of %d labelled scans, %d identity changes, mean error %.3f m, %d false tracks (%.1f per minute)"
+      % ("first (development)" if sys.argv[2] == "1" else "second (validation)", 100.0 * p["matched"] / p["frames"],
+         p["frames"], p["id_switches"], j["motp_m"], j["unmatched_tracks"], 60.0 * j["unmatched_tracks"] / j["scored_span_s"]))
+EOF4
+    done
     continue
   fi
   if [ "$s" = trajectories ]; then

@@ -197,6 +197,8 @@ LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   popt.moving_platform = site.platform && site.platform->moves();
   // As offline (offline.cpp): the merged-blob model judges site-frame motion.
   if (popt.moving_platform) popt.tracker.association.merge_distance_m = 0.0;
+  if (popt.moving_platform && popt.tracker.lifecycle.recall_window_s < 0.0)
+    popt.tracker.lifecycle.recall_window_s = popt.tracker.lifecycle.max_unseen_occluded_s;  // as offline
   TrackerPipeline pipe(site, popt);
   if (!o.quiet && !pipe.referenceNote().empty()) std::cerr << "laflector-tracker: " << pipe.referenceNote() << "\n";
   lcm::LCM lcm(o.lcm_url);

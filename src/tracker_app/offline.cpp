@@ -434,6 +434,11 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       popt.tracker.association.merge_distance_m = 0.0;
       mount_notes.push_back("merged-blob association off: the sensors move");
     }
+    // A person the moving sensor lost (missed, or out of its field of view
+    // while the platform turned) keeps their identity for as long as an
+    // unseen person may be held hidden (LifecycleOptions::recall_window_s).
+    if (popt.moving_platform && popt.tracker.lifecycle.recall_window_s < 0.0)
+      popt.tracker.lifecycle.recall_window_s = popt.tracker.lifecycle.max_unseen_occluded_s;
   } else if (!o.platform_poses_csv.empty()) {
     throw ConfigError("--platform-poses-csv: the site declares no platform (site key 'platform:')");
   }

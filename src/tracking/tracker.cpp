@@ -52,6 +52,7 @@ struct Track {
   bool by_shape = false;            // fed by a person-by-shape detection (Measurement::by_shape)
   int static_hits = 0;              // consecutive hits on static structure (evidence grid)
   std::vector<int64_t> seen_by_ns;  // per sensor, last time it saw this track
+  bool recallable = false;          // deleted unseen: its identity may be taken back (recall_window_s)
 
   bool established() const {
     return state == TrackState::kConfirmed || state == TrackState::kCoasting || state == TrackState::kOccluded;
@@ -88,6 +89,9 @@ struct Tracker::Impl {
   const StaticEvidence* evidence = nullptr;
   std::function<bool(const Eigen::Vector2d&)> inside_site;
   std::vector<Track> tracks;
+  /// Confirmed tracks deleted unseen within recall_window_s of their last
+  /// detection, still predicted: their identities may be taken back.
+  std::vector<Track> recallable;
   std::vector<TrackView> last_deleted;
   TrackerStats stats;
   int64_t now_ns = 0;
@@ -294,6 +298,39 @@ struct Tracker::Impl {
     markSeen(t, m.sensor, stamp);
   }
 
+  /// A tentative track confirmed now inside the association gate of a
+  /// recallable track (LifecycleOptions::recall_window_s) takes that
+  /// identity back (the nearest by d^2 + ln det S); true when it did.
+  bool recall(Track& t) {
+    const auto& A = opt.association;
+    const auto& L = opt.lifecycle;
+    if (L.recall_window_s <= 0.0 || recallable.empty()) return false;
+    const Eigen::Vector2d p = t.filter->mean().head<2>();
+    const Eigen::Matrix2d P = t.filter->covariance().topLeftCorner<2, 2>();
+    int best = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < recallable.size(); ++k) {
+      const Track& r = recallable[k];
+      const double coasted = std::max(0.0, seconds(now_ns - r.last_seen_ns) - L.coast_after_s);
+      const Eigen::Vector2d nu = p - r.filter->mean().head<2>();
+      if (nu.norm() > A.gate_max_distance_m + A.gate_growth_mps * coasted) continue;
+      const Eigen::Matrix2d S = P + r.filter->covariance().topLeftCorner<2, 2>();
+      const double d2 = nu.dot(S.ldlt().solve(nu));
+      if (d2 > A.gate_chi2) continue;
+      const double c = d2 + std::log(S.determinant());
+      if (c < best_cost) {
+        best_cost = c;
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0) return false;
+    t.id = recallable[static_cast<std::size_t>(best)].id;
+    t.by_shape = t.by_shape || recallable[static_cast<std::size_t>(best)].by_shape;
+    recallable.erase(recallable.begin() + best);
+    ++stats.recalled;
+    return true;
+  }
+
   /// Births from unassigned detections, never on top of a live track nor
   /// twice for one person.
   void births(const std::vector<Measurement>& ms, const std::vector<Eigen::Matrix2d>& Rs,
@@ -354,7 +391,13 @@ struct Tracker::Impl {
     // 1. Predict (coasting tracks slow down: a person who vanished more
     //    likely stopped than kept walking through walls).
     const bool frame_moved = !batch.platform_motion_cov.isZero(0.0);
-    for (Track& t : tracks) {
+    recallable.erase(std::remove_if(recallable.begin(), recallable.end(),
+                                    [&](const Track& r) {
+                                      return seconds(t_ns - r.last_seen_ns) > L.recall_window_s;
+                                    }),
+                     recallable.end());
+    for (auto* list : {&tracks, &recallable})
+    for (Track& t : *list) {
       t.filter->predict(dt);
       if (frame_moved) {
         // The platform's uncertain motion moves every track's position in
@@ -502,6 +545,7 @@ struct Tracker::Impl {
     }
 
     // 5. Life cycle.
+    const int64_t recalled_before = stats.recalled;
     for (Track& t : tracks) {
       const double unseen = seconds(t_ns - t.last_seen_ns);
       const double age = seconds(t_ns - t.born_ns);
@@ -515,7 +559,7 @@ struct Tracker::Impl {
         if (enough_hits && age >= L.confirm_min_age_s &&
             (!t.on_clutter || t.by_shape || t.travel_m >= L.confirm_min_travel_m) && !on_structure) {
           t.state = TrackState::kConfirmed;
-          ++stats.confirmed_ever;
+          if (!recall(t)) ++stats.confirmed_ever;
         } else if ((!enough_hits && age > L.tentative_timeout_s) || unseen > L.tentative_max_unseen_s) {
           remove = true;
         }
@@ -532,18 +576,25 @@ struct Tracker::Impl {
           remove = false;
         } else if (t.first_free_miss_ns >= 0 && seconds(t_ns - t.first_free_miss_ns) > L.max_unseen_visible_s) {
           remove = true;
+          t.recallable = true;
         } else if (unseen > L.max_unseen_occluded_s) {
           remove = true;
         } else if (pos_sigma > L.max_position_sigma_m) {
           remove = true;
         }
       }
+      if (L.static_support_hits > 0 && t.static_hits >= L.static_support_hits) t.recallable = false;
       if (!remove && L.static_support_hits > 0 && t.static_hits >= L.static_support_hits) {
         remove = true;  // fed only by a surface that is always there
         if (t.established()) ++stats.static_support_lost;
       }
       if (remove) t.state = TrackState::kDeleted;
     }
+
+    // A recalled identity is older than the tracks born since: keep the
+    // tracks in id order (the duplicate rule keeps the older id).
+    if (stats.recalled != recalled_before)
+      std::stable_sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
 
     // 6. Near-duplicates: two tracks on one person (e.g. at the boundary of
     //    two sensors) for longer than duplicate_time_s: keep the older.
@@ -585,8 +636,13 @@ struct Tracker::Impl {
       }
     }
 
-    for (const Track& t : tracks)
-      if (t.state == TrackState::kDeleted) last_deleted.push_back(view(t));
+    for (Track& t : tracks)
+      if (t.state == TrackState::kDeleted) {
+        last_deleted.push_back(view(t));
+        if (t.recallable && L.recall_window_s > 0.0 && t.dup_since_ns < 0 &&
+            seconds(t_ns - t.last_seen_ns) <= L.recall_window_s)
+          recallable.push_back(std::move(t));
+      }
     stats.deleted += static_cast<int64_t>(last_deleted.size());
     tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
                                 [](const Track& t) { return t.state == TrackState::kDeleted; }),

@@ -100,6 +100,7 @@ struct TrackerStats {
   int64_t stale_batches = 0;       ///< batches older than the tracker's clock (applied at dt = 0)
   int64_t max_concurrent_confirmed = 0;
   int64_t static_support_lost = 0; ///< tracks deleted: their detections sat on static structure
+  int64_t recalled = 0;            ///< identities taken back by a newly confirmed track (LifecycleOptions::recall_window_s)
 };
 
 /// A person the outputs show: seen (confirmed) or hidden (occluded).

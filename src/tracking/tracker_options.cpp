@@ -81,6 +81,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.coast_after_s = m->get("coast_after_s", l.coast_after_s);
     l.max_unseen_visible_s = m->get("max_unseen_visible_s", l.max_unseen_visible_s);
     l.max_unseen_occluded_s = m->get("max_unseen_occluded_s", l.max_unseen_occluded_s);
+    l.recall_window_s = m->get("recall_window_s", l.recall_window_s);
     l.max_shown_occluded_s = m->get("max_shown_occluded_s", l.max_shown_occluded_s);
     l.max_hold_stationary_s = m->get("max_hold_stationary_s", l.max_hold_stationary_s);
     l.hold_min_travel_m = m->get("hold_min_travel_m", l.hold_min_travel_m);
@@ -107,6 +108,9 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     positive(l.hold_sigma_m, "hold_sigma_m", m->where());
     positive(l.max_unseen_visible_s, "max_unseen_visible_s", m->where());
     positive(l.max_unseen_occluded_s, "max_unseen_occluded_s", m->where());
+    if (!(l.recall_window_s >= 0.0 || l.recall_window_s == -1.0))
+      throw ConfigError(m->where() + ": recall_window_s must be >= 0 (0 = off) or -1 (off on a static site, "
+                        "max_unseen_occluded_s on a moving platform)");
     nonNegative(l.max_shown_occluded_s, "max_shown_occluded_s", m->where());
     nonNegative(l.max_hold_stationary_s, "max_hold_stationary_s", m->where());
     nonNegative(l.hold_min_travel_m, "hold_min_travel_m", m->where());
@@ -190,6 +194,7 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  beside_attached: " << (l.beside_attached ? "true" : "false") << "\n"
     << "  static_support_hits: " << l.static_support_hits << "\n"
     << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n"
+    << "  recall_window_s: " << l.recall_window_s << "\n"
     << "smoothing:\n"
     << "  lag_s: " << o.smoothing.lag_s << "\n"
     << "  drop_unresolved_hidden: " << (o.smoothing.drop_unresolved_hidden ? "true" : "false") << "\n"

@@ -144,6 +144,18 @@ struct LifecycleOptions {
   /// is confirmed only once it has moved confirm_min_travel_m (motion
   /// evidence), as a track born on clutter.
   bool unseen_free_needs_motion = true;
+  /// A confirmed track deleted unseen (in clear view and absent for
+  /// max_unseen_visible_s: the detector missed the person, or they stepped
+  /// out of the field of view) keeps its identity for this long after it
+  /// was last seen: a tentative track confirmed inside its association gate
+  /// (Mahalanobis gate_chi2 with both position covariances, and the coasting
+  /// distance cap gate_max_distance_m + gate_growth_mps per second unseen),
+  /// its prediction carried on meanwhile, takes that identity back instead
+  /// of a new one (the nearest such track, by d^2 + ln det S). 0 = off;
+  /// -1 (the default) = off on a static site, max_unseen_occluded_s on a
+  /// moving platform (tracker_app: as long as an unseen person may be held
+  /// hidden) [s].
+  double recall_window_s = -1.0;
 };
 
 /// Offline output (tracking/fixed_lag_smoother.h): what a recording's

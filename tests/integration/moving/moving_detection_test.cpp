@@ -52,7 +52,7 @@ TEST(MovingDetection, RobotAmongPeopleIsTrackedInTheSiteFrame) {
                      dir + "/r2/eval.json");
   std::printf("robot run 2: MOTA %.3f IDF1 %.3f IDSW %d unmatched tracks %d\n", j["mota"].get<double>(),
               j["idf1"].get<double>(), j["id_switches"].get<int>(), j["unmatched_tracks"].get<int>());
-  // Issue 14's targets (measured 0.934 / 0.878 on run 2, the hardest of the five).
+  // Issue 14's targets (measured 0.948 / 0.872 on run 2, the hardest of the five).
   EXPECT_GE(j["mota"].get<double>(), 0.90);
   EXPECT_GE(j["idf1"].get<double>(), 0.85);
   EXPECT_EQ(j["unmatched_tracks"].get<int>(), 0);
@@ -109,12 +109,14 @@ TEST(MovingDetection, PersonFollowingOutdoorScoredInTheLaserFrame) {
               "mean error %.3f m, %.1f false tracks per minute\n",
               100.0 * tracked, p["frames"].get<int>(), p["id_switches"].get<int>(), j["motp_m"].get<double>(), per_min);
   // Issue 14: >= 95 %, <= 0.10 m, <= 2 identity changes, < 1 false track per
-  // minute; measured 99.1 %, 0.074 m, 3 and 0.9 (11 tracks in 720 s; before
-  // moving.cluster_min_width_m: 88 and 15.7). Of the 3 changes two follow
-  // the person being out of view (unlabelled) for 86 s and 6.5 s.
+  // minute; measured 99.1 %, 0.074 m, 1 and 0.9 (11 tracks in 720 s; before
+  // moving.cluster_min_width_m: 88 and 15.7). The one change follows the
+  // person being out of view (unlabelled) for 86 s; the two that followed 3 s
+  // out past the edge of the field of view and a 1.4 s miss in view take
+  // their identity back (lifecycle.recall_window_s; 3 changes without).
   EXPECT_GE(tracked, 0.95);
   EXPECT_LE(j["motp_m"].get<double>(), 0.08);
-  EXPECT_LE(p["id_switches"].get<int>(), 3);
+  EXPECT_LE(p["id_switches"].get<int>(), 1);
   EXPECT_LT(per_min, 1.0);
 }
 

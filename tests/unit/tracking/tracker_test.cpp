@@ -541,5 +541,56 @@ TEST(TrackerTest, PlatformMotionUncertaintyWidensThePrediction) {
   EXPECT_EQ(again.tracks()[0].P, still.tracks()[0].P);
 }
 
+/// A person walking along x at 0.5 m/s, seen in clear view (kFree when
+/// missed), undetected from 3.0 s to `gap_end_s`; the ids of the confirmed
+/// tracks on them over the run, and a stranger confirmed at `stranger` (if
+/// given) during the gap.
+std::vector<int64_t> idsAcrossAMiss(double recall_window_s, double gap_end_s, const Eigen::Vector2d* stranger = nullptr,
+                                    TrackerStats* stats = nullptr) {
+  TrackerOptions opt;
+  opt.lifecycle.recall_window_s = recall_window_s;
+  FixedOracle free(Visibility::kFree);
+  Tracker tr(opt, &free);
+  std::vector<int64_t> out;
+  for (int k = 0; k <= 80; ++k) {
+    const double t = 0.1 * k;
+    std::vector<Eigen::Vector2d> zs;
+    if (t < 3.0 || t >= gap_end_s) zs.push_back({0.5 * t, 1.0});
+    if (stranger && t >= 3.5 && t < 4.5) zs.push_back(*stranger);
+    tr.update(batch(static_cast<int64_t>(k) * 100 * kMs, zs));
+    for (const auto& v : tr.confirmedTracks())
+      if (std::abs(v.x(1) - 1.0) < 0.3 && std::abs(v.x(0) - 0.5 * t) < 0.5 &&
+          (out.empty() || out.back() != v.id))
+        out.push_back(v.id);
+  }
+  if (stats) *stats = tr.stats();
+  return out;
+}
+
+TEST(TrackerTest, APersonMissedInClearViewTakesTheirIdentityBackWithinTheRecallWindow) {
+  // Missed for 1.5 s: deleted after 0.8 s in clear view; re-found inside the
+  // gate of the lost track's carried-on prediction, the new track takes the
+  // identity back (recall_window_s 4 s, as on a moving platform).
+  TrackerStats st;
+  EXPECT_EQ(idsAcrossAMiss(4.0, 4.5, nullptr, &st), std::vector<int64_t>({1}));
+  EXPECT_EQ(st.recalled, 1);
+  EXPECT_EQ(st.confirmed_ever, 1);
+  // Off (0, and -1: a static site's default): a new identity.
+  EXPECT_EQ(idsAcrossAMiss(0.0, 4.5), std::vector<int64_t>({1, 2}));
+  EXPECT_EQ(idsAcrossAMiss(-1.0, 4.5), std::vector<int64_t>({1, 2}));
+  // Found again after the window (last seen at 2.9 s, found at 7.0 s): a new identity.
+  EXPECT_EQ(idsAcrossAMiss(4.0, 7.0).size(), 2u);
+}
+
+TEST(TrackerTest, AStrangerOutsideTheLostTracksGateDoesNotTakeItsIdentity) {
+  // Someone confirmed 3 m to the side during the gap is not the lost person;
+  // the person, found again where their track predicted them, is.
+  const Eigen::Vector2d stranger(1.5, 4.0);
+  TrackerStats st;
+  EXPECT_EQ(idsAcrossAMiss(4.0, 4.8, &stranger, &st), std::vector<int64_t>({1}));
+  EXPECT_EQ(st.recalled, 1);
+  EXPECT_EQ(st.confirmed_ever, 2);  // the person and the stranger
+}
+
 }  // namespace
 }  // namespace laflector::tracking
