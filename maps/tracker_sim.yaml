@@ -19,3 +19,8 @@ association:
 smoothing:
   drop_unseen_tail: true
   fill_births: true
+# Swap repair: an encounter in which one track ended is judged with a track
+# born within 1 s after it as that track's after piece (off by default; crowd
+# seed 1 (tuning) IDF1 mean 0.854 -> 0.867, seeds 0 / 7 (validation) 0.852 ->
+# 0.861 / 0.810 -> 0.813, seq_eth 0.890 -> 0.896; docs/tracking.md).
+  swap_birth_window_s: 1.0

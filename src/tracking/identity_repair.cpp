@@ -23,6 +23,7 @@ void IdentityRepair::push(int64_t stamp_ns, int64_t update_seq, const std::vecto
   for (TrackView& t : f.tracks) {
     f.raw.push_back(t.id);
     last_seen_[t.id] = stamp_ns;
+    first_seen_.try_emplace(t.id, stamp_ns);
     const auto it = label_.find(t.id);
     if (it != label_.end()) t.id = it->second;
   }
@@ -73,18 +74,20 @@ void IdentityRepair::push(int64_t stamp_ns, int64_t update_seq, const std::vecto
 
   // Encounters whose window after has been seen.
   const int64_t window_ns = nanos(options_.swap_window_s);
+  const int64_t birth_ns = nanos(options_.swap_birth_window_s);
   std::sort(pending_.begin(), pending_.end(),
             [](const Encounter& x, const Encounter& y) { return x.closest_ns < y.closest_ns; });
   std::vector<Encounter> waiting;
   for (const Encounter& e : pending_) {
-    if (e.end_ns + window_ns <= stamp_ns) decide(e);
+    if (e.end_ns + window_ns + birth_ns <= stamp_ns) decide(e);
     else waiting.push_back(e);
   }
   pending_.swap(waiting);
 
   // Held: the longest encounter and its two windows (every decision comes
   // before its frames leave).
-  const int64_t hold_ns = nanos(options_.swap_max_encounter_s + 2.0 * options_.swap_window_s + 0.5);
+  const int64_t hold_ns =
+      nanos(options_.swap_max_encounter_s + 2.0 * options_.swap_window_s + options_.swap_birth_window_s + 0.5);
   if (stamp_ns - frames_.front().stamp_ns > hold_ns) release(stamp_ns - hold_ns);
 }
 
@@ -133,26 +136,113 @@ bool IdentityRepair::fit(int64_t raw, int64_t t0_ns, int64_t t1_ns, int64_t ref_
   return true;
 }
 
+double IdentityRepair::cost(const Motion& before, const Motion& after, double g) const {
+  const double q = options_.swap_accel_psd_m2ps3;
+  const double sp2 = 0.05 * 0.05 + q * g * g * g / 3.0, sv2 = 0.1 * 0.1 + q * g;
+  const Eigen::Vector2d fwd = before.p + before.v * g - after.p;
+  const Eigen::Vector2d bwd = after.p - after.v * g - before.p;
+  return (fwd.squaredNorm() + bwd.squaredNorm()) / (2.0 * sp2) + (before.v - after.v).squaredNorm() / sv2;
+}
+
 void IdentityRepair::decide(const Encounter& e) {
   const int64_t w = nanos(options_.swap_window_s);
   Motion pa, pb, qa, qb;
-  if (!fit(e.a, e.start_ns - w, e.start_ns, e.start_ns, pa) || !fit(e.b, e.start_ns - w, e.start_ns, e.start_ns, pb) ||
-      !fit(e.a, e.end_ns, e.end_ns + w, e.end_ns, qa) || !fit(e.b, e.end_ns, e.end_ns + w, e.end_ns, qb))
+  if (!fit(e.a, e.start_ns - w, e.start_ns, e.start_ns, pa) || !fit(e.b, e.start_ns - w, e.start_ns, e.start_ns, pb))
     return;
+  const bool a_after = fit(e.a, e.end_ns, e.end_ns + w, e.end_ns, qa);
+  const bool b_after = fit(e.b, e.end_ns, e.end_ns + w, e.end_ns, qb);
+  if (a_after != b_after && options_.swap_birth_window_s > 0.0) {
+    decideWithBirth(e, pa, pb, a_after);
+    return;
+  }
+  if (!a_after || !b_after) return;
   ++judged_;
   const double g = secs(e.end_ns - e.start_ns);
-  const double q = options_.swap_accel_psd_m2ps3;
-  const double sp2 = 0.05 * 0.05 + q * g * g * g / 3.0, sv2 = 0.1 * 0.1 + q * g;
-  auto cost = [&](const Motion& before, const Motion& after) {
-    const Eigen::Vector2d fwd = before.p + before.v * g - after.p;
-    const Eigen::Vector2d bwd = after.p - after.v * g - before.p;
-    return (fwd.squaredNorm() + bwd.squaredNorm()) / (2.0 * sp2) + (before.v - after.v).squaredNorm() / sv2;
-  };
-  const double keep = cost(pa, qa) + cost(pb, qb);
-  const double swap = cost(pa, qb) + cost(pb, qa);
+  const double keep = cost(pa, qa, g) + cost(pb, qb, g);
+  const double swap = cost(pa, qb, g) + cost(pb, qa, g);
   if (keep - swap < options_.swap_min_evidence) return;
   exchange(e.a, e.b, e.closest_ns);
   ++swaps_;
+}
+
+void IdentityRepair::decideWithBirth(const Encounter& e, const Motion& pa, const Motion& pb, bool a_goes_on) {
+  // s: the track that goes on, d: the one that ended in (or just after) the
+  // encounter; c: a track born after d's last row, at most birth_window
+  // after the encounter's end, whose first swap_window_s is its after piece.
+  const int64_t w = nanos(options_.swap_window_s);
+  const int64_t s = a_goes_on ? e.a : e.b, d = a_goes_on ? e.b : e.a;
+  const Motion& ps = a_goes_on ? pa : pb;
+  const Motion& pd = a_goes_on ? pb : pa;
+  Motion qs;
+  if (!fit(s, e.end_ns, e.end_ns + w, e.end_ns, qs)) return;
+  // d ended: no published row after the encounter (else its fit failed for coverage: not judged).
+  int64_t d_last = -1;
+  for (const Frame& f : frames_)
+    for (std::size_t k = 0; k < f.raw.size(); ++k)
+      if (f.raw[k] == d && isPublished(f.tracks[k].state)) d_last = f.stamp_ns;
+  if (d_last < 0 || d_last > e.end_ns) return;
+  const double g_s = secs(e.end_ns - e.start_ns);
+  const int64_t born_from = std::max(e.start_ns, d_last + 1), born_to = e.end_ns + nanos(options_.swap_birth_window_s);
+  double best_margin = -std::numeric_limits<double>::infinity();
+  int64_t best_c = -1;
+  for (const auto& [c, first] : first_seen_) {
+    if (c == e.a || c == e.b || first < born_from || first > born_to) continue;
+    // c goes on past its window (a track that lives only that long is no one's after piece).
+    if (!publishedAfter(c, first + w)) continue;
+    Motion qc;
+    if (!fit(c, first, first + w, first, qc)) continue;
+    const double g_c = secs(first - e.start_ns);
+    const double keep = cost(ps, qs, g_s) + cost(pd, qc, g_c);
+    const double swap = cost(ps, qc, g_c) + cost(pd, qs, g_s);
+    if (keep - swap > best_margin) {
+      best_margin = keep - swap;
+      best_c = c;
+    }
+  }
+  if (best_c < 0) return;
+  ++judged_;
+  if (best_margin < options_.swap_min_evidence) return;
+  // After d's last row: s carries d's identity, c carries s's (d, ended, c's).
+  const int64_t from_ns = d_last + 1;  // c is born after it
+  const int64_t ls = labelAt(s, from_ns), ld = labelAt(d, from_ns), lc = labelAt(best_c, from_ns);
+  if (ls == ld || ls == lc || ld == lc) return;
+  permute({{ls, ld}, {lc, ls}, {ld, lc}}, from_ns);
+  ++swaps_;
+  ++birth_swaps_;
+}
+
+bool IdentityRepair::publishedAfter(int64_t raw, int64_t t_ns) const {
+  for (auto f = frames_.rbegin(); f != frames_.rend() && f->stamp_ns > t_ns; ++f)
+    for (std::size_t k = 0; k < f->raw.size(); ++k)
+      if (f->raw[k] == raw && isPublished(f->tracks[k].state)) return true;
+  return false;
+}
+
+int64_t IdentityRepair::labelAt(int64_t raw, int64_t from_ns) const {
+  for (const Frame& f : frames_) {
+    if (f.stamp_ns < from_ns) continue;
+    for (std::size_t k = 0; k < f.raw.size(); ++k)
+      if (f.raw[k] == raw) return f.tracks[k].id;
+  }
+  const auto it = label_.find(raw);
+  return it != label_.end() ? it->second : raw;
+}
+
+void IdentityRepair::permute(const std::map<int64_t, int64_t>& sigma, int64_t from_ns) {
+  auto mapped = [&](int64_t id) {
+    const auto it = sigma.find(id);
+    return it != sigma.end() ? it->second : id;
+  };
+  for (Frame& f : frames_) {
+    if (f.stamp_ns < from_ns) continue;
+    for (TrackView& t : f.tracks) t.id = mapped(t.id);
+  }
+  // Future frames: every raw id that now carries one of those labels (itself by default).
+  for (const auto& [from, to] : sigma) {
+    (void)to;
+    if (last_seen_.count(from)) label_.try_emplace(from, from);
+  }
+  for (auto& [raw, label] : label_) label = mapped(label);
 }
 
 void IdentityRepair::exchange(int64_t raw_a, int64_t raw_b, int64_t from_ns) {
@@ -192,6 +282,7 @@ void IdentityRepair::release(int64_t until_ns) {
   for (auto it = last_seen_.begin(); it != last_seen_.end();) {
     if (it->second < oldest) {
       label_.erase(it->first);
+      first_seen_.erase(it->first);
       it = last_seen_.erase(it);
     } else {
       ++it;

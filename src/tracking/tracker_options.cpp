@@ -132,7 +132,9 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     sm.swap_window_s = m->get("swap_window_s", sm.swap_window_s);
     sm.swap_accel_psd_m2ps3 = m->get("swap_accel_psd_m2ps3", sm.swap_accel_psd_m2ps3);
     sm.swap_min_evidence = m->get("swap_min_evidence", sm.swap_min_evidence);
+    sm.swap_birth_window_s = m->get("swap_birth_window_s", sm.swap_birth_window_s);
     m->finish();
+    nonNegative(sm.swap_birth_window_s, "swap_birth_window_s", m->where());
     positive(o.smoothing.lag_s, "lag_s", m->where());
     positive(sm.swap_distance_m, "swap_distance_m", m->where());
     positive(sm.swap_max_encounter_s, "swap_max_encounter_s", m->where());
@@ -205,7 +207,8 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  swap_max_encounter_s: " << o.smoothing.swap_max_encounter_s << "\n"
     << "  swap_window_s: " << o.smoothing.swap_window_s << "\n"
     << "  swap_accel_psd_m2ps3: " << o.smoothing.swap_accel_psd_m2ps3 << "\n"
-    << "  swap_min_evidence: " << o.smoothing.swap_min_evidence << "\n";
+    << "  swap_min_evidence: " << o.smoothing.swap_min_evidence << "\n"
+    << "  swap_birth_window_s: " << o.smoothing.swap_birth_window_s << "\n";
   return s.str();
 }
 

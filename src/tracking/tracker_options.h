@@ -191,6 +191,13 @@ struct SmoothingOptions {
   /// Exchange when keeping costs this much more than exchanging (twice the
   /// log-likelihood ratio of the two pairings; 10: e^5 ~ 150 : 1).
   double swap_min_evidence = 10.0;
+  /// An encounter in which one of the two tracks ended (deleted as the
+  /// other's duplicate, or lost in the blob) while a track was born within
+  /// this long after it: the newborn track is judged as that track's after
+  /// piece (kept: the tracker's labels; exchanged: the surviving track goes
+  /// on with the ended one's identity and the newborn one with the
+  /// survivor's), as a pairwise encounter (0 = off) [s].
+  double swap_birth_window_s = 0.0;
 };
 
 struct TrackerOptions {

@@ -73,7 +73,9 @@ TEST(TrajectoryScores, TodaysLevelsAreFloorsRaiseThemToTheIssue13Targets) {
       // Measured (session 6, merged-blob association + births from the first
       // detection + no rows past the last one): 0.984 / 0.890, 0.983 / 0.904,
       // 0.990 / 0.950, the stretch 0.995 / 0.983 (standing min 1.0), groups 1 / 1.
-      {"eth_seq_eth", "", 0.98, 0.88, 0, 0.0},
+      // Session 7 (the swap repair judges a track born after an encounter in
+      // which one track ended): seq_eth 0.984 / 0.896, the rest unchanged.
+      {"eth_seq_eth", "", 0.98, 0.89, 0, 0.0},
       {"eth_seq_hotel", "", 0.98, 0.90, 0, 0.0},
       {"ucy_zara01", "", 0.98, 0.94, 0, 0.0},
       // 18.4 s of seq_hotel in which people 361, 369 and 371 stand throughout.

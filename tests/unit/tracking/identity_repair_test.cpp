@@ -98,6 +98,81 @@ TEST(IdentityRepairTest, WalkingTogetherIsNotJudged) {
   EXPECT_EQ(ids.back().first, 2);
 }
 
+/// The pass of headOn() where the tracker's track 2 (on B) ends at the
+/// pass, track 1 goes on with B, and A gets a new track 3 from `born_s` on.
+std::vector<std::vector<TrackView>> headOnWithBirth(double gap_m, double born_s) {
+  std::vector<std::vector<TrackView>> frames;
+  for (int k = 0; k <= 160; ++k) {
+    const double t = 0.05 * k;
+    TrackView a = at(1, -3.0 + t, 0.0, 1.0, 0.0), b = at(2, 3.0 - t, gap_m, -1.0, 0.0);
+    std::vector<TrackView> f;
+    if (t < 3.0) {
+      f = {a, b};
+    } else {
+      b.id = 1;
+      f = {b};
+      if (t >= born_s) {
+        a.id = 3;
+        f.push_back(a);
+      }
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+TEST(IdentityRepairTest, ATrackBornAfterAPassInWhichOneEndedIsJudgedAsItsAfterPiece) {
+  for (double window : {0.0, 1.5}) {
+    SmoothingOptions so;
+    so.swap_birth_window_s = window;
+    std::vector<std::pair<int64_t, int64_t>> ids;
+    IdentityRepair r(so, [&](int64_t, int64_t, const std::vector<TrackView>& v) {
+      int64_t a = -1, b = -1;
+      for (const TrackView& t : v) (t.x(1) == 0.0 ? a : b) = t.id;
+      ids.emplace_back(a, b);
+    });
+    const auto frames = headOnWithBirth(0.2, 3.4);
+    for (std::size_t k = 0; k < frames.size(); ++k)
+      r.push(static_cast<int64_t>(k) * 50 * kMs, static_cast<int64_t>(k), frames[k]);
+    r.flush();
+    // Bounded: the hold window grows by the birth window.
+    EXPECT_LE(r.maxHeld(), (6.5 + window) * 20 + 2);
+    ASSERT_EQ(ids.size(), 161u);
+    SCOPED_TRACE(window);
+    if (window == 0.0) {
+      EXPECT_EQ(r.swapsRepaired(), 0);
+      EXPECT_EQ(ids.back().first, 3);   // A: the newborn track
+      EXPECT_EQ(ids.back().second, 1);  // B: A's old track
+      continue;
+    }
+    EXPECT_EQ(r.swapsRepaired(), 1);
+    EXPECT_EQ(r.birthSwapsRepaired(), 1);
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (ids[k].first >= 0) {
+        EXPECT_EQ(ids[k].first, 1) << "frame " << k;  // A: its own identity (unseen 3.0-3.4 s)
+      }
+      EXPECT_EQ(ids[k].second, 2) << "frame " << k;                       // B: its own
+    }
+  }
+}
+
+TEST(IdentityRepairTest, ANewPersonAfterAPassIsNotLinked) {
+  // Track 2 (B) ends at the pass and track 1 goes on with A as it should;
+  // someone new appears 1 s later 2 m away walking north: nothing to exchange.
+  SmoothingOptions so;
+  so.swap_birth_window_s = 1.5;
+  IdentityRepair r(so, [](int64_t, int64_t, const std::vector<TrackView>&) {});
+  for (int k = 0; k <= 160; ++k) {
+    const double t = 0.05 * k;
+    std::vector<TrackView> f = {at(1, -3.0 + t, 0.0, 1.0, 0.0)};
+    if (t < 3.0) f.push_back(at(2, 3.0 - t, 0.2, -1.0, 0.0));
+    if (t >= 4.0) f.push_back(at(3, 0.0, -2.0 + (t - 4.0), 0.0, 1.0));
+    r.push(static_cast<int64_t>(k) * 50 * kMs, k, f);
+  }
+  r.flush();
+  EXPECT_EQ(r.swapsRepaired(), 0);
+}
+
 TEST(IdentityRepairTest, TheSmootherRunsItByDefaultAndNotWhenOff) {
   const auto frames = headOn(0.2, 3.0);
   for (bool on : {true, false}) {
