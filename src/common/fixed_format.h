@@ -12,6 +12,9 @@
 
 namespace laflector {
 
+/// GCC's and Clang's 128-bit integer (an extension: __extension__ keeps -Wpedantic quiet).
+__extension__ using UInt128 = unsigned __int128;
+
 /// Writes v with `precision` decimals at p (at most 30 bytes for |v| 10^N < 1e18,
 /// std::to_chars' length otherwise, which needs [p, end)); returns the end.
 inline char* formatFixed(char* p, char* end, double v, int precision) {
@@ -33,7 +36,7 @@ inline char* formatFixed(char* p, char* end, double v, int precision) {
     exp2 = biased - 1075;
   }
   // q = round-half-even(mant * 10^precision * 2^exp2), exactly.
-  const unsigned __int128 scaled = static_cast<unsigned __int128>(mant) * kPow10[precision];
+  const UInt128 scaled = static_cast<UInt128>(mant) * kPow10[precision];
   uint64_t q;
   if (exp2 >= 0) {
     q = static_cast<uint64_t>(scaled << exp2);  // an integer, v * 10^precision < 1e18: no overflow
@@ -41,9 +44,9 @@ inline char* formatFixed(char* p, char* end, double v, int precision) {
     q = 0;  // below 2^-74: far under half a unit of the last decimal
   } else {
     const int s = -exp2;
-    const unsigned __int128 one = 1;
-    const unsigned __int128 rest = scaled & ((one << s) - 1);
-    const unsigned __int128 half = one << (s - 1);
+    const UInt128 one = 1;
+    const UInt128 rest = scaled & ((one << s) - 1);
+    const UInt128 half = one << (s - 1);
     q = static_cast<uint64_t>(scaled >> s);
     if (rest > half || (rest == half && (q & 1))) ++q;
   }
