@@ -52,7 +52,7 @@ TEST(MovingDetection, RobotAmongPeopleIsTrackedInTheSiteFrame) {
                      dir + "/r2/eval.json");
   std::printf("robot run 2: MOTA %.3f IDF1 %.3f IDSW %d unmatched tracks %d\n", j["mota"].get<double>(),
               j["idf1"].get<double>(), j["id_switches"].get<int>(), j["unmatched_tracks"].get<int>());
-  // Issue 14's targets (measured 0.948 / 0.872 on run 2, the hardest of the five).
+  // Issue 14's targets (measured 0.942 / 0.870 on run 2, the hardest of the five).
   EXPECT_GE(j["mota"].get<double>(), 0.90);
   EXPECT_GE(j["idf1"].get<double>(), 0.85);
   EXPECT_EQ(j["unmatched_tracks"].get<int>(), 0);
