@@ -683,6 +683,7 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   r.updates = pipe.updates();
   r.unique_tracks = pipe.tracker().stats().confirmed_ever;
   r.static_support_lost = pipe.tracker().stats().static_support_lost;
+  r.platform_recalled = pipe.tracker().stats().recalled;
   r.duration_s = any ? nsToSeconds(last_ns - first_ns) : 0.0;
   r.first_stamp_s = nsToSeconds(first_ns);
   for (std::size_t i = 0; i < site.sensors.size(); ++i) {
@@ -790,7 +791,8 @@ std::string summaryJson(const OfflineResult& r, const OfflineOptions& o, const P
     s << "  \"platform\": {\"pose_source\": \"" << jsonEscape(r.platform_source)
       << "\", \"posed_scans\": " << r.platform_posed_scans << ", \"no_pose_scans\": " << r.platform_no_pose_scans
       << ", \"ego_motion_poor_scans\": " << r.platform_poor_scans << ", \"ego_motion_poor_spells\": " << r.platform_poor_spells
-      << ", \"ego_motion_poor_s\": " << r.platform_poor_s << ", \"quality_per_second\": [";
+      << ", \"ego_motion_poor_s\": " << r.platform_poor_s << ", \"identities_recalled\": " << r.platform_recalled
+      << ", \"quality_per_second\": [";
     for (std::size_t i = 0; i < r.platform_quality.size(); ++i) {
       const auto& q = r.platform_quality[i];
       char b[96];

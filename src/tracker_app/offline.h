@@ -126,6 +126,7 @@ struct OfflineResult {
   int64_t platform_poor_scans = 0;   ///< scans placed while the ego-motion was poor (PoseStatus::kPoor)
   int64_t platform_poor_spells = 0;  ///< times it turned poor
   double platform_poor_s = 0.0;      ///< time spent poor [s]
+  int64_t platform_recalled = 0;     ///< identities taken back by a newly confirmed track (TrackerStats::recalled)
   std::vector<platform::QualitySecond> platform_quality;  ///< the provider's quality per second
   std::vector<std::string> platform_notes;  ///< mounts taken from the recording, ...
   /// A static site: "sensor X is moving: declare a platform ..." for each

@@ -94,6 +94,9 @@ TEST(MovingDetection, PersonFollowingOutdoorScoredInTheLaserFrame) {
   const auto& plat = summary["platform"];
   EXPECT_GT(plat["ego_motion_poor_scans"].get<double>(), 0.99 * plat["posed_scans"].get<double>());
   EXPECT_EQ(plat["ego_motion_poor_spells"].get<int>(), 1);
+  // The track that walked out past the edge of the view and the one the
+  // detector missed for 1.4 s (lifecycle.recall_window_s).
+  EXPECT_EQ(plat["identities_recalled"].get<int>(), 2);
   const auto& qs = plat["quality_per_second"];
   EXPECT_GE(qs.size(), 715u);
   int poor_seconds = 0;
