@@ -90,12 +90,22 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
     }
     fr.gains.resize(fr.tracks.size());  // fillBirths appends tracks: the cached ones keep their index
   }
-  // Smoothed copies of the frames to release.
-  std::vector<std::vector<TrackView>> out(release);
+  // The frames to release are smoothed in place (they leave the block
+  // below); the online estimate of their occluded rows is kept aside for
+  // the hidden-row check.
   std::vector<std::vector<char>> drop(release);
+  struct Online {
+    std::size_t f, k;
+    Vector4d x;
+    Matrix4d P;
+  };
+  std::vector<Online> online;
   for (std::size_t f = 0; f < release; ++f) {
-    out[f] = frames_[f].tracks;
-    drop[f].assign(out[f].size(), 0);
+    const std::vector<TrackView>& ts = frames_[f].tracks;
+    drop[f].assign(ts.size(), 0);
+    if (seen_through_)
+      for (std::size_t k = 0; k < ts.size(); ++k)
+        if (ts[k].state == TrackState::kOccluded) online.push_back({f, k, ts[k].x, ts[k].P});
   }
   const std::size_t newest = frames_.size() - 1;
   for (std::size_t f = 0; f < release; ++f) {
@@ -122,7 +132,7 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
   for (std::size_t f = frames_.size(); f-- > 0;) {
     Frame& fr = frames_[f];
     for (std::size_t k = fr.tracks.size(); k-- > 0;) {
-      const TrackView& cur = fr.tracks[k];
+      TrackView& cur = fr.tracks[k];
       Chain& c = chains.find(cur.id)->second;
       if (c.first_f >= release) continue;  // nothing of it leaves now
       if (f == c.last_f && k == c.last_k) {
@@ -134,40 +144,44 @@ void FixedLagSmoother::smoothAndRelease(int64_t until_ns) {
       const int64_t dt_ns = c.next_ns - fr.stamp_ns;
       const double dt = static_cast<double>(dt_ns) * 1e-9;
       const Matrix4d F = CvKalman::transition(dt);
-      const Matrix4d Pp = F * cur.P * F.transpose() + CvKalman::processNoise(dt, motion_.accel_psd_m2ps3);
-      // C = P_f F' Pp^-1 (Pp symmetric positive definite), once per occurrence.
+      // Pp = F P_f F' + Q; C = P_f F' Pp^-1 (Pp symmetric positive definite): once per occurrence.
       Gain& g = fr.gains[k];
       if (g.dt_ns != dt_ns) {
-        g.C = Pp.ldlt().solve(F * cur.P).transpose();
+        g.Pp = F * cur.P * F.transpose() + CvKalman::processNoise(dt, motion_.accel_psd_m2ps3);
+        g.C = g.Pp.ldlt().solve(F * cur.P).transpose();
         g.dt_ns = dt_ns;
       }
+      const Matrix4d& Pp = g.Pp;
       const Matrix4d& C = g.C;
       c.xs = cur.x + C * (c.xs - F * cur.x);
       c.Ps = cur.P + C * (c.Ps - Pp) * C.transpose();
       c.Ps = 0.5 * (c.Ps + c.Ps.transpose());
       c.next_ns = fr.stamp_ns;
-      if (f < release) {
-        out[f][k].x = c.xs;
-        out[f][k].P = c.Ps;
+      if (f < release) {  // (cur is not read again: the chain carries xs, Ps)
+        cur.x = c.xs;
+        cur.P = c.Ps;
       }
     }
   }
-  if (seen_through_)
-    for (std::size_t f = 0; f < release; ++f)
-      for (std::size_t k = 0; k < out[f].size(); ++k) {
-        if (drop[f][k] || out[f][k].state != TrackState::kOccluded) continue;
-        if (!seen_through_(frames_[f].stamp_ns, out[f][k].x.head<2>())) continue;
-        out[f][k].x = frames_[f].tracks[k].x;  // the online estimate, judged hidden
-        out[f][k].P = frames_[f].tracks[k].P;
-        ++kept_online_;
-      }
+  for (const Online& o : online) {
+    TrackView& v = frames_[o.f].tracks[o.k];
+    if (drop[o.f][o.k]) continue;
+    if (!seen_through_(frames_[o.f].stamp_ns, v.x.head<2>())) continue;
+    v.x = o.x;  // the online estimate, judged hidden
+    v.P = o.P;
+    ++kept_online_;
+  }
   for (std::size_t f = 0; f < release; ++f) {
+    std::vector<TrackView>& ts = frames_[f].tracks;
     std::size_t n = 0;
-    for (std::size_t k = 0; k < out[f].size(); ++k)
-      if (!drop[f][k]) out[f][n++] = out[f][k];
-    out[f].resize(n);
+    for (std::size_t k = 0; k < ts.size(); ++k)
+      if (!drop[f][k]) {
+        if (n != k) ts[n] = ts[k];
+        ++n;
+      }
+    ts.resize(n);
     dropped_ += static_cast<int64_t>(drop[f].size() - n);  // both rules; tail_dropped_ counts the second
-    sink_(frames_[f].stamp_ns, frames_[f].update_seq, out[f]);
+    sink_(frames_[f].stamp_ns, frames_[f].update_seq, ts);
   }
   frames_.erase(frames_.begin(), frames_.begin() + static_cast<std::ptrdiff_t>(release));
 }

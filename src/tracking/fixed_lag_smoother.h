@@ -76,15 +76,16 @@ class FixedLagSmoother {
   int64_t birthsFilled() const { return births_filled_; }
 
  private:
-  /// The RTS gain of a held track occurrence towards its next occurrence,
-  /// dt_ns after it (-1: none yet). Every occurrence is smoothed in two
-  /// passes (the block is smoothed once per lag_s, its older half released);
-  /// the gain depends only on the filtered covariance and dt, so the second
-  /// pass takes the first's (the same value: the same operations on the same
-  /// inputs) instead of another 4 x 4 LDLT solve.
+  /// The RTS step of a held track occurrence towards its next occurrence,
+  /// dt_ns after it (-1: none yet): the predicted covariance Pp and the
+  /// gain C. Every occurrence is smoothed in two passes (the block is
+  /// smoothed once per lag_s, its older half released); both depend only on
+  /// the filtered covariance and dt, so the second pass takes the first's
+  /// (the same values: the same operations on the same inputs) instead of
+  /// another prediction and 4 x 4 LDLT solve.
   struct Gain {
     int64_t dt_ns = -1;
-    Matrix4d C;
+    Matrix4d Pp, C;
   };
   struct Frame {
     int64_t stamp_ns;
