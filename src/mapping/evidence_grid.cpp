@@ -76,6 +76,21 @@ struct EvidenceGrid::Impl {
   /// map of its own: isStatic() reads a few neighbours of every foreground
   /// return, and this one stays in cache).
   std::vector<uint8_t> stat;
+  /// Static cells per block of kBlock x kBlock cells: isStatic() answers
+  /// "no" from these alone where no block it touches holds one (people in
+  /// the open, most of its calls).
+  static constexpr int kBlockShift = 3;
+  std::vector<uint16_t> block_static;
+  int blocks_x = 0;
+  std::size_t blockOf(int cx, int cy) const {
+    return static_cast<std::size_t>(cy >> kBlockShift) * blocks_x + (cx >> kBlockShift);
+  }
+  void setStatic(std::size_t k, int cx, int cy, bool v) {
+    if (stat[k] == v) return;
+    stat[k] = v;
+    uint16_t& b = block_static[blockOf(cx, cy)];
+    b = static_cast<uint16_t>(v ? b + 1 : b - 1);
+  }
   EvidenceGridOptions opt;
   Cell l_occ = 0, l_free = 0, thr_occ = 0, thr_free = 0;
   bool has_extent = false;
@@ -124,6 +139,10 @@ struct EvidenceGrid::Impl {
     grid = std::move(g);
     cells = std::move(c);
     stat = std::move(st);
+    blocks_x = (nx() >> kBlockShift) + 1;
+    block_static.assign(static_cast<std::size_t>(blocks_x) * ((ny() >> kBlockShift) + 1), 0);
+    for (int cy = 0; cy < ny(); ++cy)
+      for (int cx = 0; cx < nx(); ++cx) block_static[blockOf(cx, cy)] += stat[index(cx, cy)];
     x0 = n0;
     x1 = n1;
     y0 = m0;
@@ -152,7 +171,7 @@ struct EvidenceGrid::Impl {
                                      static_cast<unsigned>(w));
       const std::size_t k = index(hx, hy);
       count(cells[k], &Counts::occ);
-      stat[k] = staticCell(k);
+      setStatic(k, hx, hy, staticCell(k));
     }
     if (stop_m <= 0.0) return;
     traverseGrid(x_min, y_min, res, w, h, from, to, [&](int cx, int cy, double t) {
@@ -164,7 +183,7 @@ struct EvidenceGrid::Impl {
       const std::size_t k = index(cx, cy);
       Counts& c = cells[k];
       count(c, &Counts::free);
-      if (stat[k]) stat[k] = staticCell(k);  // free evidence can only end static-ness
+      if (stat[k]) setStatic(k, cx, cy, staticCell(k));  // free evidence can only end static-ness
       return true;
     });
   }
@@ -262,9 +281,17 @@ bool EvidenceGrid::isStatic(const Eigen::Vector2d& p) const {
   const double reach = options_.static_radius_m / res + 0.5 * std::sqrt(2.0);
   const double reach2 = reach * reach;
   const int w = g.nx(), h = g.ny();
-  for (int y = std::max(0, cy - k); y <= std::min(h - 1, cy + k); ++y) {
+  const int y_lo = std::max(0, cy - k), y_hi = std::min(h - 1, cy + k);
+  const int x_lo = std::max(0, cx - k), x_hi = std::min(w - 1, cx + k);
+  if (y_lo > y_hi || x_lo > x_hi) return false;
+  bool any = false;  // a static cell in a block the window touches
+  for (int by = y_lo >> Impl::kBlockShift; by <= y_hi >> Impl::kBlockShift && !any; ++by)
+    for (int bx = x_lo >> Impl::kBlockShift; bx <= x_hi >> Impl::kBlockShift && !any; ++bx)
+      any = g.block_static[static_cast<std::size_t>(by) * g.blocks_x + bx] != 0;
+  if (!any) return false;
+  for (int y = y_lo; y <= y_hi; ++y) {
     const double dy = y + 0.5 - gy;
-    for (int x = std::max(0, cx - k); x <= std::min(w - 1, cx + k); ++x) {
+    for (int x = x_lo; x <= x_hi; ++x) {
       const double dx = x + 0.5 - gx;
       if (dx * dx + dy * dy <= reach2 && g.stat[g.index(x, y)]) return true;
     }
