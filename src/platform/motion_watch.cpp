@@ -17,8 +17,8 @@ namespace laflector::platform {
 struct MotionWatch::Impl {
   std::optional<mrpt_module::Icp> icp;
   bool has_reference = false;
-  std::vector<float> reference_xy;      ///< the reference scan's returns (sensor frame, as floats)
   std::vector<float> reference_ranges;  ///< NaN where no return
+  float reference_angle_min = 0, reference_increment = 0;
   int64_t reference_ns = 0;
   mrpt_module::Icp& matcher() {
     if (!icp) {
@@ -45,15 +45,11 @@ bool MotionWatch::add(const sensors::Scan& scan) {
   if (impl_->has_reference && scan.stamp_ns - impl_->reference_ns < secondsToNs(options_.check_period_s) &&
       scan.stamp_ns >= impl_->reference_ns)
     return false;
-  std::vector<float> cur;  // x, y of every return
   std::vector<float> ranges(scan.size(), std::numeric_limits<float>::quiet_NaN());
   int n = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!scan.isReturn(i)) continue;
     ranges[i] = scan.ranges_m[i];
-    const Eigen::Vector2d p = scan.point(i);
-    cur.push_back(static_cast<float>(p.x()));
-    cur.push_back(static_cast<float>(p.y()));
     ++n;
   }
   if (n < options_.min_points) return false;
@@ -75,9 +71,25 @@ bool MotionWatch::add(const sensors::Scan& scan) {
     // and the match is most of the cost (a static site's sensors settle).
     bool moved = false;
     if (unsettled) {
+      // The returns as points (as Scan::point() computes them), only for a
+      // match: a settled check needs none.
+      auto points = [](const std::vector<float>& rs, float angle_min, float increment) {
+        sensors::Scan s;
+        s.angle_min_rad = angle_min;
+        s.angle_increment_rad = increment;
+        s.ranges_m = rs;
+        std::vector<float> xy;
+        for (std::size_t i = 0; i < rs.size(); ++i) {
+          if (std::isnan(rs[i])) continue;
+          const Eigen::Vector2d p = s.point(i);
+          xy.push_back(static_cast<float>(p.x()));
+          xy.push_back(static_cast<float>(p.y()));
+        }
+        return xy;
+      };
       mrpt_module::PointMap reference, current;
-      reference.assign(impl_->reference_xy);
-      current.assign(cur);
+      reference.assign(points(impl_->reference_ranges, impl_->reference_angle_min, impl_->reference_increment));
+      current.assign(points(ranges, scan.angle_min_rad, scan.angle_increment_rad));
       const mrpt_module::IcpResult d = impl_->matcher().align(reference, current, 0, 0, 0);
       last_motion_m_ = std::hypot(d.x, d.y);
       last_turn_deg_ = geometry::radToDeg(std::abs(d.phi));
@@ -94,8 +106,9 @@ bool MotionWatch::add(const sensors::Scan& scan) {
     }
   }
   impl_->has_reference = true;
-  impl_->reference_xy = std::move(cur);
   impl_->reference_ranges = std::move(ranges);
+  impl_->reference_angle_min = scan.angle_min_rad;
+  impl_->reference_increment = scan.angle_increment_rad;
   impl_->reference_ns = scan.stamp_ns;
   return verdict;
 }

@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "common/time.h"
 #include "detection/lcm_detection_codec.h"
+#include "mrpt_module/client.h"
 #include "platform/motion_watch.h"
 #include "platform/platform_poses.h"
 #include "sensors/lcm_odometry_codec.h"
@@ -180,6 +181,10 @@ class Handler {
 LiveResult runLive(const LiveOptions& o, const std::atomic<bool>* stop) {
   if (o.site_path.empty()) throw ConfigError("--site is required");
   const site::Site site = site::loadSite(o.site_path);
+  // A service loads the MRPT module (scan matching, pictures) before its
+  // first scan, not in the middle of the stream at the first match: its
+  // ~0.2 s of loading would be a hiccup in the live latency.
+  mrpt_module::api();
   OfflineOptions oo;
   oo.options_path = o.options_path;
   oo.detector_options_path = o.detector_options_path;

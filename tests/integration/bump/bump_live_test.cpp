@@ -19,6 +19,7 @@
 #include <laflector_lcm/sensor_status_t.hpp>
 
 #include "calibration/calibrate_job.h"
+#include "mrpt_module/client.h"
 #include "node/node_app.h"
 #include "sensors/lcm_scan_codec.h"
 #include "sim/simulate.h"
@@ -90,6 +91,7 @@ class BumpLive : public ::testing::Test {
     o.quiet = true;
     LiveRun r;
     std::atomic<bool> stop{false};
+    mrpt_module::api();  // loaded before the tracker starts, as an app's start did (the 300 ms are for subscribing)
     std::thread tracker([&] { r.result = tracker_app::runLive(o, &stop); });
     lcm::LCM lc(url);
     EXPECT_TRUE(lc.good());

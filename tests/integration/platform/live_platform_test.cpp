@@ -19,6 +19,7 @@
 #include <laflector_lcm/sensor_status_t.hpp>
 
 #include "common/time.h"
+#include "mrpt_module/client.h"
 #include "sensors/lcm_odometry_codec.h"
 #include "sensors/lcm_scan_codec.h"
 #include "testing/test_util.h"
@@ -59,6 +60,9 @@ tracker_app::LiveResult runLiveWith(const std::string& site_yaml, double duratio
   lcm.subscribe("STATUS_front", &Received::onStatus, &rx);
   tracker_app::LiveResult result;
   std::atomic<bool> done{false};
+  // The MRPT module (scan matching) is loaded here, as an app's start did
+  // before it was a module: the 300 ms below are for subscribing only.
+  mrpt_module::api();
   std::thread t([&] {
     result = tracker_app::runLive(o);
     done = true;
