@@ -40,6 +40,7 @@ lifecycle:
   beside_distance_m: 0.5          # a weak detection this close to a confirmed track is its (0 = off)
   beside_confirm_likelihood: 0.65 # weak: below this (a lone leg scores <= 0.6)
   beside_attached: true           # and a weak one right beside a nearer cluster of its scan (no free space between) that is beside one
+  weak_clutter_ignored: true      # a lone leg on static clutter starts, feeds and keeps standing no track (with the clutter rule)
   static_support_hits: 6          # detections in a row on static structure (evidence grid): deleted (0 = off)
   unseen_free_needs_motion: true  # born where space was never seen free: must move to be confirmed
   recall_window_s: -1             # identity of a track deleted unseen, taken back in its gate this long after (-1: 4 s = max_unseen_occluded_s on a moving platform, off on a static site; 0 = off)

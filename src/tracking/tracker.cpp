@@ -419,6 +419,13 @@ struct Tracker::Impl {
     stats.measurements += static_cast<int64_t>(ms.size());
     std::vector<Eigen::Matrix2d> Rs(ms.size());
     for (std::size_t j = 0; j < ms.size(); ++j) Rs[j] = measurementCovariance(ms[j]);
+    // A lone leg on static clutter (with the clutter rule on) is the
+    // clutter's flicker: it starts no track, feeds no tentative one and keeps
+    // no standing one alive; a track walking over the spot may still take it.
+    std::vector<char> flicker(ms.size(), 0);
+    if (L.weak_clutter_ignored && clutter && L.confirm_min_travel_m > 0.0)
+      for (std::size_t j = 0; j < ms.size(); ++j)
+        flicker[j] = !ms[j].by_shape && ms[j].likelihood < L.beside_confirm_likelihood && clutter->isClutter(ms[j].z_m);
 
     // 3. Association, one sensor at a time (sequential updates within a
     //    batch: the same person seen by two sensors updates one track twice
@@ -438,16 +445,28 @@ struct Tracker::Impl {
       std::vector<char> meas_used(ms.size(), 0);
       for (std::size_t j = 0; j < ms.size(); ++j) meas_used[j] = ms[j].sensor != sensor;
       for (int stage = 0; stage < 2; ++stage) {
-        if (stage == 1)  // what established tracks left: weak detections beside one are theirs
+        if (stage == 1)  // what established tracks left: weak detections beside one are theirs, flicker nobody's
           for (std::size_t j = 0; j < ms.size(); ++j)
-            if (!meas_used[j] && claimedByEstablished(ms[j], t_ns)) meas_used[j] = 1;
+            if (!meas_used[j] && (flicker[j] || claimedByEstablished(ms[j], t_ns))) {
+              meas_used[j] = 1;
+              stats.clutter_ignored += flicker[j];
+            }
         std::vector<int> rows, cols;
         for (std::size_t i = 0; i < tracks.size(); ++i)
           if (tracks[i].established() == (stage == 0)) rows.push_back(static_cast<int>(i));
         for (std::size_t j = 0; j < ms.size(); ++j)
           if (!meas_used[j]) cols.push_back(static_cast<int>(j));
         if (rows.empty() || cols.empty()) continue;
-        const std::vector<int> a = solveAssignment(costs(rows, cols, ms, Rs));
+        Eigen::MatrixXd c = costs(rows, cols, ms, Rs);
+        if (stage == 0)
+          for (std::size_t i = 0; i < rows.size(); ++i) {
+            const Track& t = tracks[rows[i]];
+            if (t.filter->mean().tail<2>().norm() >= L.stationary_speed_mps || t.seen_speed_mps >= L.stationary_speed_mps)
+              continue;
+            for (std::size_t j = 0; j < cols.size(); ++j)
+              if (flicker[cols[j]]) c(i, j) = kInfeasible;  // flicker keeps no standing track alive
+          }
+        const std::vector<int> a = solveAssignment(c);
         for (std::size_t i = 0; i < rows.size(); ++i) {
           if (a[i] < 0) continue;
           if (reacquiresBesideOther(rows[i], ms[cols[a[i]]].z_m, t_ns)) continue;

@@ -101,6 +101,7 @@ struct TrackerStats {
   int64_t max_concurrent_confirmed = 0;
   int64_t static_support_lost = 0; ///< tracks deleted: their detections sat on static structure
   int64_t recalled = 0;            ///< identities taken back by a newly confirmed track (LifecycleOptions::recall_window_s)
+  int64_t clutter_ignored = 0;     ///< weak detections on static clutter left out (LifecycleOptions::weak_clutter_ignored)
 };
 
 /// A person the outputs show: seen (confirmed) or hidden (occluded).

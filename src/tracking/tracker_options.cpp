@@ -95,6 +95,7 @@ TrackerOptions parseTrackerOptions(const YAML::Node& node, const std::string& wh
     l.beside_distance_m = m->get("beside_distance_m", l.beside_distance_m);
     l.beside_confirm_likelihood = m->get("beside_confirm_likelihood", l.beside_confirm_likelihood);
     l.beside_attached = m->get("beside_attached", l.beside_attached);
+    l.weak_clutter_ignored = m->get("weak_clutter_ignored", l.weak_clutter_ignored);
     l.static_support_hits = m->get("static_support_hits", l.static_support_hits);
     l.unseen_free_needs_motion = m->get("unseen_free_needs_motion", l.unseen_free_needs_motion);
     m->finish();
@@ -194,6 +195,7 @@ std::string trackerOptionsToYaml(const TrackerOptions& o) {
     << "  beside_distance_m: " << l.beside_distance_m << "\n"
     << "  beside_confirm_likelihood: " << l.beside_confirm_likelihood << "\n"
     << "  beside_attached: " << (l.beside_attached ? "true" : "false") << "\n"
+    << "  weak_clutter_ignored: " << (l.weak_clutter_ignored ? "true" : "false") << "\n"
     << "  static_support_hits: " << l.static_support_hits << "\n"
     << "  unseen_free_needs_motion: " << (l.unseen_free_needs_motion ? "true" : "false") << "\n"
     << "  recall_window_s: " << l.recall_window_s << "\n"

@@ -133,6 +133,12 @@ struct LifecycleOptions {
   /// fifth track for 4 people. A person half hidden behind a tracked one is
   /// born once seen without the cut.
   bool beside_attached = true;
+  /// With the clutter rule on (confirm_min_travel_m > 0, Tracker::setClutterMap):
+  /// a weak detection (below beside_confirm_likelihood) on static clutter is
+  /// the clutter's flicker: it starts no track, feeds no tentative one and
+  /// updates no standing one (speed below stationary_speed_mps); a track
+  /// walking over the spot may still take it.
+  bool weak_clutter_ignored = true;
   /// With the site's evidence grid (Tracker::setStaticEvidence): a track
   /// whose last static_support_hits detections all lay on static structure
   /// (a surface that is always there) loses its support and is deleted: it

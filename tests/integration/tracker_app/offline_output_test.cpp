@@ -8,7 +8,8 @@
 // from the first detection, no rows past the last one) and every summary (two
 // new fields, smoother_dropped_tail / smoother_filled_births); the real
 // recording's CSV is unchanged. Session 7 (sites3): stationary_legs' CSV and
-// summary (lifecycle.beside_attached: 7 -> 5 tracks for 2-4 people).
+// summary (lifecycle.beside_attached and weak_clutter_ignored: 7 -> 4 tracks for
+// 2-4 people).
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -94,8 +95,8 @@ TEST(OfflineOutput, RealRecordingTracksAndSummaryUnchanged) {
   LAFLECTOR_REQUIRE_DATA(bag, "ros1/stationary_legs_2to4_people.bag");
   const std::string dir = makeTempDir("offline_out_real");
   const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag, dir, "tracks");
-  EXPECT_EQ(d.csv, "115d9c3d20e49e1f") << "the tracks CSV of stationary_legs changed";
-  EXPECT_EQ(d.summary, "5c834bc153b98487") << "the summary of stationary_legs changed:\n"
+  EXPECT_EQ(d.csv, "858f752a72d468e2") << "the tracks CSV of stationary_legs changed";
+  EXPECT_EQ(d.summary, "31d29312eca2d4fa") << "the summary of stationary_legs changed:\n"
                                            << readFile(dir + "/tracks.json");
   std::filesystem::remove_all(dir);
 }
@@ -114,8 +115,8 @@ TEST(OfflineOutput, SameBytesForAnyThreadCount) {
     for (const char* n : {"1", "2", "4"}) {
       const Digests d = trackDigests("--site " + oneSensorSite(dir) + " --input " + bag + " --threads " + n, dir,
                                      std::string("legs_") + n);
-      EXPECT_EQ(d.csv, "115d9c3d20e49e1f") << "stationary_legs, --threads " << n;
-      EXPECT_EQ(d.summary, "5c834bc153b98487") << "stationary_legs, --threads " << n;
+      EXPECT_EQ(d.csv, "858f752a72d468e2") << "stationary_legs, --threads " << n;
+      EXPECT_EQ(d.summary, "31d29312eca2d4fa") << "stationary_legs, --threads " << n;
     }
   }
   std::filesystem::remove_all(dir);

@@ -64,11 +64,13 @@ TEST_P(ViewPeople, EveryPersonDrawnHasAReturnNearbyOrAnOccluder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(StaticRecordings, ViewPeople,
-                         ::testing::Values(Case{"stationary_legs_2to4_people", 0.3, 0.045, 0},
-                                           Case{"stationary_populated_1", 0.3, 0.015, 0},
-                                           Case{"stationary_populated_2", 0.3, 0.14, 1},
-                                           Case{"stationary_populated_3", 0.3, 0.05, 0},
-                                           Case{"corridor_sick_walkers", 0.3, 0.03, 0}),
+                         // Session 7 (weak_clutter_ignored, beside_attached): 139 of 3644,
+                         // 6 of 731, 44 of 384 (1 hidden), 34 of 875, 22 of 999.
+                         ::testing::Values(Case{"stationary_legs_2to4_people", 0.3, 0.04, 0},
+                                           Case{"stationary_populated_1", 0.3, 0.01, 0},
+                                           Case{"stationary_populated_2", 0.3, 0.12, 1},
+                                           Case{"stationary_populated_3", 0.3, 0.04, 0},
+                                           Case{"corridor_sick_walkers", 0.3, 0.025, 0}),
                          [](const auto& info) { return std::string(info.param.bag); });
 
 // The view's people are the tracker's: every track the view draws is one of

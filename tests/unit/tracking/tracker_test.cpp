@@ -78,6 +78,45 @@ TEST(TrackerTest, StaticClutterStaysTentative) {
   EXPECT_EQ(tr.confirmedTracks().at(0).id, 1);
 }
 
+/// Walks a person along y = 2 at 1 m/s from x = 0 (two-leg detections) and
+/// feeds lone-leg detections (0.6) on a clutter spot at (2, 2); `stop`: the
+/// person stops at the spot and only the lone legs there are left.
+TrackerStats flickerRun(const TrackerOptions& opt, bool stop, std::vector<TrackView>* end = nullptr) {
+  ClutterMap clutter;
+  for (int k = 0; k < 10; ++k) {
+    clutter.addScan();
+    if (k % 2) clutter.addDetection({2.05, 2.0});
+  }
+  Tracker tr(opt);
+  tr.setClutterMap(&clutter);
+  for (int k = 0; k < 60; ++k) {
+    const double x = stop ? std::min(0.1 * k, 2.0) : 0.1 * k;
+    MeasurementBatch b = batch(k * 100 * kMs, {{x, 2.0}});
+    if (std::abs(x - 2.0) < 0.5) b.measurements[0].likelihood = 0.6;  // on the spot: lone legs only
+    tr.update(b);
+  }
+  if (end) *end = tr.confirmedTracks();
+  return tr.stats();
+}
+
+TEST(TrackerTest, FlickerOnClutterKeepsNoStandingTrackAlive) {
+  TrackerOptions opt;
+  std::vector<TrackView> end;
+  // Someone walking over a clutter spot keeps their track on its lone legs.
+  TrackerStats s = flickerRun(opt, false, &end);
+  EXPECT_EQ(s.confirmed_ever, 1);
+  ASSERT_EQ(end.size(), 1u);
+  EXPECT_GT(end[0].x(0), 5.0);
+  // A track that came to a stop there is not kept alive by the spot's
+  // flicker (stationary_populated_3: 21 s and 15 s on a thin object).
+  s = flickerRun(opt, true, &end);
+  EXPECT_TRUE(end.empty());
+  EXPECT_GT(s.clutter_ignored, 0);
+  opt.lifecycle.weak_clutter_ignored = false;
+  flickerRun(opt, true, &end);
+  EXPECT_EQ(end.size(), 1u);
+}
+
 TEST(TrackerTest, SingleSpuriousDetectionNeverConfirms) {
   TrackerOptions opt;
   FixedOracle free(Visibility::kFree);
