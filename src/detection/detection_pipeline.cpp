@@ -198,6 +198,7 @@ void markAttached(std::vector<Detection>& dets, const std::vector<Cluster>& clus
     d.attached = true;
     d.attached_to_m = clusters[static_cast<std::size_t>(j)].centroid;
   };
+  std::vector<int> near;  // clusters within a leg pairing of a two-leg detection
   for (Detection& d : dets) {
     bool found = false;
     for (int k = 0; k < m && !found; ++k) {
@@ -208,10 +209,16 @@ void markAttached(std::vector<Detection>& dets, const std::vector<Cluster>& clus
     }
     // Two legs: at the midpoint of their clusters (each within a leg pairing
     // distance of it), their point counts summed.
-    for (int a = 0; a < m && !found; ++a) {
-      const Cluster& ca = clusters[static_cast<std::size_t>(a)];
-      if (ca.npoints() >= d.npoints || (ca.centroid - d.position_m).norm() > 1.0) continue;
-      for (int b = a + 1; b < m && !found; ++b) {
+    if (found) continue;
+    near.clear();
+    for (int k = 0; k < m; ++k) {
+      const Cluster& c = clusters[static_cast<std::size_t>(k)];
+      if (c.npoints() < d.npoints && (c.centroid - d.position_m).norm() <= 1.0) near.push_back(k);
+    }
+    for (std::size_t x = 0; x < near.size() && !found; ++x)
+      for (std::size_t y = x + 1; y < near.size() && !found; ++y) {
+        const int a = near[x], b = near[y];
+        const Cluster& ca = clusters[static_cast<std::size_t>(a)];
         const Cluster& cb = clusters[static_cast<std::size_t>(b)];
         if (ca.npoints() + cb.npoints() != d.npoints || (0.5 * (ca.centroid + cb.centroid) - d.position_m).norm() > 0.1)
           continue;
@@ -220,7 +227,6 @@ void markAttached(std::vector<Detection>& dets, const std::vector<Cluster>& clus
         if (j < 0) j = cut(b, a);
         if (j >= 0) mark(d, j);
       }
-    }
   }
 }
 
