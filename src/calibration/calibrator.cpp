@@ -240,11 +240,17 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
   // more than the walls' points. After each round the pairs within the gate
   // give their RMS, the scale of the next round and of the covariance (never
   // below people_sigma_m). The Cauchy knee stays where it is in metres.
+  // Each sensor pair gets its own measured scale (a pair seeing people far
+  // out, in single legs, is not as precise as one seeing them near, in two);
+  // a pair with too few gated pairs takes the scale of all of them.
   double psigma = ro.people_sigma_m;
-  auto peopleRms = [&](const std::vector<Pose2>& T, double gate_m, int* count) {
+  std::vector<double> link_sigma(people.size(), ro.people_sigma_m);
+  auto peopleRms = [&](const std::vector<Pose2>& T, double gate_m, int* count, int only = -1) {
     double ss = 0.0;
     int c = 0;
-    for (const auto& l : people) {
+    for (std::size_t li = 0; li < people.size(); ++li) {
+      const auto& l = people[li];
+      if (only >= 0 && static_cast<int>(li) != only) continue;
       if (fixed[l.i] && fixed[l.j]) continue;
       for (const auto& p : l.pairs) {
         const double d = (T[l.i] * p.a_i - T[l.j] * p.b_j).norm();
@@ -287,12 +293,14 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
       }
     }
     // People seen by both sensors at the same time.
-    for (const auto& l : people) {
+    for (std::size_t li = 0; li < people.size(); ++li) {
+      const auto& l = people[li];
       if (fixed[l.i] && fixed[l.j]) continue;
+      const double ls = link_sigma[li];
       for (const auto& c : l.pairs) {
         if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > pgate) continue;
-        problem->AddResidualBlock(centroidPairCost(c.a_i, c.b_j, psigma),
-                                  new ceres::CauchyLoss(ro.people_loss_scale * ro.people_sigma_m / psigma),
+        problem->AddResidualBlock(centroidPairCost(c.a_i, c.b_j, ls),
+                                  new ceres::CauchyLoss(ro.people_loss_scale * ro.people_sigma_m / ls),
                                   xy[l.i].data(), &yaw[l.i],
                                   xy[l.j].data(), &yaw[l.j]);
         ++people_terms[l.i];
@@ -327,6 +335,11 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
     int cnt = 0;
     const double rms = peopleRms(solved, pgate, &cnt);
     if (cnt >= ro.min_people_pairs_for_sigma) psigma = std::max(ro.people_sigma_m, rms);
+    for (std::size_t li = 0; li < people.size(); ++li) {
+      int lc = 0;
+      const double lr = peopleRms(solved, pgate, &lc, static_cast<int>(li));
+      link_sigma[li] = lc >= ro.min_people_pairs_for_sigma ? std::max(ro.people_sigma_m, lr) : psigma;
+    }
   }
   res.people_sigma_m = psigma;
   for (int i = 0; i < n; ++i) res.T_site_sensor[i] = Pose2(xy[i][0], xy[i][1], yaw[i]);
@@ -440,11 +453,12 @@ CalibrationResult refinePoses(const std::vector<std::unique_ptr<SensorModel>>& m
       }
     }
     if (with_people) {
-      for (const auto& l : people) {
+      for (std::size_t li = 0; li < people.size(); ++li) {
+        const auto& l = people[li];
         if (fixed[l.i] && fixed[l.j]) continue;
         for (const auto& c : l.pairs) {
           if ((T[l.i] * c.a_i - T[l.j] * c.b_j).norm() > ro.min_people_gate_m) continue;
-          add(centroidPairCost(c.a_i, c.b_j, psigma), l.i, l.j);
+          add(centroidPairCost(c.a_i, c.b_j, link_sigma[li]), l.i, l.j);
         }
       }
     }

@@ -183,10 +183,14 @@ std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const Stati
   Raw cur;
   bool open = false;
   Eigen::Vector2d prev(0, 0);
+  const double inc = std::abs(scan.angle_increment_rad);
   auto close = [&]() {
     if (open && cur.n >= o.min_cluster_points) {
       const double w = (cur.last - cur.first).norm();
       if (w >= o.min_cluster_width_m && w <= o.max_cluster_width_m) raws.push_back(cur);
+    } else if (open && cur.n == 1 && o.single_return_spacing_m > 0 &&
+               cur.first.norm() * inc >= o.single_return_spacing_m) {
+      raws.push_back(cur);
     }
     open = false;
     cur = Raw();
@@ -218,6 +222,7 @@ std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const Stati
   // Merge leg clusters into people (greedy, nearest first).
   std::vector<Eigen::Vector2d> cents;
   std::vector<int> counts;
+  std::vector<bool> full_leg;
   for (const auto& r : raws) {
     Eigen::Vector2d c = r.sum / r.n;
     if (o.arc_centre_correction && c.norm() > 1e-6) {
@@ -229,19 +234,21 @@ std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const Stati
     }
     cents.push_back(c);
     counts.push_back(r.n);
+    full_leg.push_back(r.n >= o.min_cluster_points);
   }
   std::vector<bool> used(cents.size(), false);
   for (std::size_t i = 0; i < cents.size(); ++i) {
     if (used[i]) continue;
     used[i] = true;
     Eigen::Vector2d c = cents[i];
-    int members = 1, pts = counts[i];
+    int members = 1, pts = counts[i], legs = full_leg[i] ? 1 : 0;
     for (std::size_t j = i + 1; j < cents.size(); ++j) {
       if (!used[j] && (cents[j] - cents[i]).norm() < o.merge_distance_m) {
         used[j] = true;
         c += cents[j];
         ++members;
         pts += counts[j];
+        legs += full_leg[j] ? 1 : 0;
       }
     }
     c /= members;
@@ -249,7 +256,7 @@ std::vector<MovingCluster> movingClusters(const sensors::Scan& scan, const Stati
     m.stamp_ns = scan.stamp_ns;
     m.position_m = c;
     m.npoints = pts;
-    m.legs = members;
+    m.legs = legs;
     out.push_back(m);
   }
   return out;

@@ -85,6 +85,12 @@ struct MovingPointOptions {
   /// apart never see the same person), and a leg that flickers between one
   /// and two returns at mid range moves the person's centroid.
   int min_cluster_points = 2;
+  /// Where beams lie at least a leg's width apart (13.8 m out at 0.5 deg,
+  /// 27.5 m at 0.25 deg) a leg never gets two returns, and a single return
+  /// is a leg too (0: never). Such legs do not count as MovingCluster::legs.
+  /// (At 0.08 m, from 9.2 m at 0.5 deg, sim_lab's demo errors went 0.4 / 0.3
+  /// / 0.4 -> 0.6 / 0.5 / 0.3 cm: legs that sometimes get two returns.)
+  double single_return_spacing_m = 0.12;
   double min_cluster_width_m = 0.03;
   double max_cluster_width_m = 0.9;
   /// Clusters (legs) with centroids closer than this are one person [m].
@@ -95,7 +101,7 @@ struct MovingPointOptions {
   /// sensor along its bearing; false keeps the raw centroid.
   bool arc_centre_correction = true;
   /// Foreground farther than this from the sensor is ignored [m].
-  double max_range_m = 15.0;
+  double max_range_m = 20.0;
 };
 
 /// A person-like moving cluster in one scan, sensor frame.
@@ -103,7 +109,7 @@ struct MovingCluster {
   int64_t stamp_ns = 0;
   Eigen::Vector2d position_m{0, 0};
   int npoints = 0;
-  int legs = 1;  ///< leg clusters merged into it
+  int legs = 1;  ///< leg clusters of min_cluster_points or more returns merged into it
 };
 
 /// Person-like foreground clusters of one scan against the background.

@@ -45,7 +45,7 @@ TEST(CalibrateApp, SimulatedLabWithoutPosesIsCalibratedToCentimetres) {
     ASSERT_TRUE(cal.sensors[i].pose.has_value());
     const geometry::Pose2 e = c0.inverse() * *cal.sensors[i].pose;
     const geometry::Pose2 t = t0.inverse() * *truth.sensors[i].pose;
-    // Measured: 0.4 / 0.4 / 0.5 cm, <= 0.05 deg (people pairs of two legs
+    // Measured: 0.5 / 0.2 / 0.4 cm, <= 0.03 deg (people pairs of two legs
     // only; before: 0.9 / 0.1 / 0.5 cm, <= 0.06 deg; before the people's
     // residual scale was measured: 2.1 / 1.5 / 0.4 cm, <= 0.11 deg).
     EXPECT_LT(std::hypot(e.x - t.x, e.y - t.y), 0.01) << cal.sensors[i].name;

@@ -89,7 +89,7 @@ void expectIssueFigures(const Summary& s) {
 // constrained is right (within the issue's worst-case bound), and a sensor it
 // does not call well constrained says why and what to record. In run 1 the
 // geometry lets every sensor be placed, and every one is (measured: worst
-// 2.18 cm / 0.031 deg, little_shared's lidar_c; the others <= 1.12 cm).
+// 2.05 cm / 0.017 deg, little_shared's lidar_c; the others <= 1.14 cm).
 struct Case {
   std::string layout;
   Walks walks;
@@ -203,7 +203,7 @@ TEST(HardLayouts, PeopleMoveATurnedGroupOfSensorsToItsEndOfTheCorridor) {
 // the people seen by both are a hypothesis of its own, supported without
 // any shared wall, and place it. With only the samples where both sensors
 // see two legs in the refinement (a single leg is up to a stride and a hip
-// from the body centre) it is well constrained (at 6c1c183: 2.70 cm, weak).
+// from the body centre) it is well constrained (2.05 cm; at 6c1c183: 2.70 cm, weak).
 TEST(HardLayouts, ASensorSharingNoWallIsPlacedByThePeople) {
   const LayoutOutcome o = runHardLayout("little_shared", 1, Walks::kBetween);
   print(o);
@@ -219,8 +219,8 @@ TEST(HardLayouts, ASensorSharingNoWallIsPlacedByThePeople) {
 
 // Issue 18's figures on the layout where the sensors share least, people
 // walking between them, runs 1-5: every sensor well constrained, median
-// <= 1 cm / 0.1 deg, worst <= 3 cm / 0.3 deg (measured: 10/10, 0.78 cm /
-// 0.037 deg, worst 2.18 cm / 0.082 deg; at 6c1c183, people pairs of single
+// <= 1 cm / 0.1 deg, worst <= 3 cm / 0.3 deg (measured: 10/10, 0.61 cm /
+// 0.029 deg, worst 2.05 cm / 0.086 deg; at 6c1c183, people pairs of single
 // legs included: 5/10, 1.11 cm, worst 2.56 cm / 0.183 deg, lidar_c 1.3-5.0 cm off).
 TEST(HardLayouts, LittleSharedWithWalksBetweenIsWellConstrainedToTheIssuesBounds) {
   std::vector<double> m, deg;
@@ -253,6 +253,33 @@ TEST(HardLayouts, WalksThroughBothViewsPlaceTheHalfTurnedSensor) {
       EXPECT_LE(so.error_m, 0.01) << "run " << run << " " << so.sensor;
       EXPECT_LE(so.error_deg, 0.1) << "run " << run << " " << so.sensor;
     }
+  }
+}
+
+// corridor_22 run 4: no floor is seen by the pinned sensor and lidar_b, and
+// lidar_c, 18 m away at 0.5 deg, sees the people near the pinned sensor with
+// one beam per leg. With one-return legs far out they place both free
+// sensors at their end of the corridor (measured: 4.2 and 4.4 cm off; before:
+// `ambiguous`, turned 180 deg, 1.0 and 18.0 m off); the one-return legs' bias
+// along the corridor stays in that pair's own scale, so neither is called
+// well constrained.
+TEST(HardLayouts, OneReturnLegsFarDownTheCorridorPlaceTheGroupAtItsEnd) {
+  const LayoutOutcome o = runHardLayout("corridor_22", 4, Walks::kBetween);
+  print(o);
+  for (std::size_t k = 0; k < o.sensors.size(); ++k) {
+    const SensorOutcome& so = o.sensors[k];
+    EXPECT_LE(so.error_m, 0.08) << so.sensor;
+    EXPECT_LE(so.error_deg, 0.1) << so.sensor;
+    EXPECT_FALSE(so.well_constrained) << so.sensor;
+    EXPECT_FALSE(o.result.quality[k + 1].ambiguous) << so.sensor;
+  }
+  // With random walks the people cross there more often: 1.02 cm (`ok`) and
+  // 1.24 cm (`weak`).
+  const LayoutOutcome r = runHardLayout("corridor_22", 4, Walks::kRandom);
+  print(r);
+  for (const auto& so : r.sensors) {
+    EXPECT_LE(so.error_m, 0.02) << so.sensor;
+    EXPECT_LE(so.error_deg, 0.1) << so.sensor;
   }
 }
 

@@ -136,7 +136,7 @@ TEST(SimLayouts, CalibratesRandomLayoutsToCentimetres) {
   const double max_y = *std::max_element(dyaws.begin(), dyaws.end());
   std::printf("sensor poses: %zu; translation median %.2f cm worst %.2f cm; yaw median %.3f deg worst %.3f deg\n",
               dts.size(), med_t * 100, max_t * 100, med_y, max_y);
-  // Measured: median 0.17 cm / 0.007 deg, worst 0.63 cm / 0.090 deg (people
+  // Measured: median 0.18 cm / 0.008 deg, worst 0.63 cm / 0.080 deg (people
   // pairs of two legs only; before: 0.14 cm / 0.009 deg, worst 1.65 cm / 0.531 deg).
   EXPECT_LE(med_t, 0.005);
   EXPECT_LE(med_y, 0.05);
