@@ -104,7 +104,9 @@ TEST(BumpRealBag, TurnedLaserIsFlaggedAndRecalibratedUntouchedOnesAreNot) {
   EXPECT_LT(err_m, 0.02);
   EXPECT_LT(err_deg, 0.3);
   for (const auto& s : turned.sensors)
-    if (s.name == "front_laser") EXPECT_LT(s.mismatch_max, 0.1);
+    if (s.name == "front_laser") {
+      EXPECT_LT(s.mismatch_max, 0.1);
+    }
 }
 
 }  // namespace

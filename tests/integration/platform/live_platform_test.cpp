@@ -181,8 +181,9 @@ TEST(LivePlatform, ScanMatchingWithoutStructureIsPoorOnStatus) {
       poor = true;
       EXPECT_NE(s.last_error.find("ego-motion poor since t="), std::string::npos) << s.last_error;
     }
-    if (s.utime >= t_poor_from && s.utime < t_poor_from + 1000000)
+    if (s.utime >= t_poor_from && s.utime < t_poor_from + 1000000) {
       EXPECT_NE(s.state, sensor_status_t::STATE_OK) << "OK while the scans see nothing";
+    }
   }
   EXPECT_TRUE(ok);
   EXPECT_TRUE(poor);

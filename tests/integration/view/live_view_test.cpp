@@ -292,7 +292,7 @@ int checkTracks(const cv::Mat& img, cv::Point offset, const std::vector<SentTrac
     const Eigen::Vector2d p(a.x, a.y);
     const cv::Scalar c = plot::trackColor(a.id);
     EXPECT_GT(colorNear(img, r.toPixel(p) + offset, c, 4, 30), 30) << "track " << a.id << " at " << a.x << "," << a.y;
-    for (const Eigen::Vector2d d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1),
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1),
                                     Eigen::Vector2d(0, -1)}) {
       const Eigen::Vector2d q = p + d;
       // Skip places another disc or this track's trail (last 5 s) may cover.
