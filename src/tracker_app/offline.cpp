@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -460,6 +461,8 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
     return true;
   };
   std::unique_ptr<platform::PlatformPosesCsv> poses_csv;
+  std::vector<Eigen::Vector2d> platform_path;  // for the tracks PNG
+  std::optional<geometry::Pose2> platform_last;
   if (!o.platform_poses_csv.empty()) poses_csv = std::make_unique<platform::PlatformPosesCsv>(o.platform_poses_csv);
   TrackerPipeline pipe(site, popt);
   OfflineResult r;
@@ -632,6 +635,10 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       const std::string say = ego.add(pp);
       if (!say.empty() && !o.quiet && ego.poorSpells() <= 3) std::cerr << "laflector-tracker: " << say << "\n";
       if (poses_csv) poses_csv->write(scan.stamp_ns, pp.T_site_platform);
+      // The platform's path for the tracks PNG, a point per 5 cm travelled.
+      const Eigen::Vector2d at = pp.T_site_platform.translation();
+      if (platform_path.empty() || (at - platform_path.back()).squaredNorm() > 0.05 * 0.05) platform_path.push_back(at);
+      platform_last = pp.T_site_platform;
     }
     if (fed_topic[s].empty()) fed_topic[s] = scan.topic;
     if (!any) first_ns = scan.stamp_ns;
@@ -726,14 +733,28 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
   if (pipe.skips().total() > 0) skips += "; " + pipe.skips().summary();
   r.skips = skips;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (!o.tracks_png.empty())
+  if (!o.tracks_png.empty()) {
+    RenderOptions ro;
+    // On a platform the learnt background rode with the sensors: the site
+    // map's walls are drawn instead (if it has one), with the platform's path.
+    std::vector<Eigen::Vector2d> map_points;
+    if (site.platform) {
+      ro.platform_path = std::move(platform_path);
+      ro.platform_last = platform_last;
+      if (const mapping::StaticMap* m = pipe.staticMap())
+        for (int cy = 0; cy < m->sizeY(); ++cy)
+          for (int cx = 0; cx < m->sizeX(); ++cx)
+            if (m->cell(cx, cy) == mapping::CellState::kOccupied)
+              map_points.emplace_back(m->xMin() + (cx + 0.5) * m->resolution(), m->yMin() + (cy + 0.5) * m->resolution());
+    }
     renderTracksPng(
         o.tracks_png,
         [&](const std::function<void(const TrackRow&)>& fn) {
           rows.forEach([&](const RowSpill::Row& x) { fn({nsToSeconds(x.stamp_ns), x.id(), x.x, x.y, 0.0, 0.0}); });
         },
-        site, r.background_points,
-                    std::to_string(r.unique_tracks) + " tracks, " + std::to_string(r.scans) + " scans");
+        site, site.platform ? map_points : r.background_points,
+        std::to_string(r.unique_tracks) + " tracks, " + std::to_string(r.scans) + " scans", ro);
+  }
   if (!o.summary_json.empty()) {
     std::ofstream js(o.summary_json);
     if (!js) throw InputError(o.summary_json + ": cannot create the summary JSON");

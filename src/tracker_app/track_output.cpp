@@ -196,7 +196,11 @@ void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const
   };
   rows([&](const TrackRow& r) { grow(r.x, r.y); });
   for (const auto& p : static_points) grow(p.x(), p.y());
-  for (const auto& s : site.sensors) grow(s.poseOrIdentity().x, s.poseOrIdentity().y);
+  for (const auto& p : o.platform_path) grow(p.x(), p.y());
+  auto sensorPose = [&](const site::SensorConfig& s) {
+    return o.platform_last ? *o.platform_last * s.poseOrIdentity() : s.poseOrIdentity();
+  };
+  for (const auto& s : site.sensors) grow(sensorPose(s).x, sensorPose(s).y);
   if (x0 > x1) { x0 = y0 = -1; x1 = y1 = 1; }
   x0 -= o.margin_m; y0 -= o.margin_m; x1 += o.margin_m; y1 += o.margin_m;
   double ppm = o.pixels_per_m;
@@ -209,6 +213,13 @@ void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const
   for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) cv::line(img, px(gx, y0), px(gx, y1), cv::Scalar(235, 235, 235), 1);
   for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) cv::line(img, px(x0, gy), px(x1, gy), cv::Scalar(235, 235, 235), 1);
   for (const auto& p : static_points) cv::circle(img, px(p.x(), p.y()), 1, cv::Scalar(90, 90, 90), cv::FILLED);
+  if (o.platform_path.size() >= 2) {
+    std::vector<cv::Point> path;
+    path.reserve(o.platform_path.size());
+    for (const auto& p : o.platform_path) path.push_back(px(p.x(), p.y()));
+    cv::polylines(img, path, false, cv::Scalar(40, 40, 40), 3, cv::LINE_AA);
+    cv::putText(img, "platform", path.back() + cv::Point(8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(40, 40, 40), 1);
+  }
   // Each track's path is drawn in pieces of at most kPiece points (a piece
   // starts where the last ended), so a track holds a bounded buffer; a
   // track's buffer is drawn and freed once it has been quiet for kQuietS.
@@ -260,7 +271,7 @@ void renderTracksPng(const std::string& path, const TrackRowVisitor& rows, const
     cv::putText(img, std::to_string(id), p.last + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, p.colour, 1);
   }
   for (const auto& s : site.sensors) {
-    const auto T = s.poseOrIdentity();
+    const auto T = sensorPose(s);
     const Eigen::Vector2d a = T * Eigen::Vector2d(0.25, 0), b = T * Eigen::Vector2d(-0.12, 0.12),
                           c = T * Eigen::Vector2d(-0.12, -0.12);
     std::vector<cv::Point> tri{px(a.x(), a.y()), px(b.x(), b.y()), px(c.x(), c.y())};

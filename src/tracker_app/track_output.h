@@ -6,10 +6,12 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "geometry/pose2.h"
 #include "site/site.h"
 #include "tracking/tracker.h"
 
@@ -79,6 +81,11 @@ struct RenderOptions {
   double pixels_per_m = 60.0;
   double margin_m = 1.0;
   int max_size_px = 1600;
+  /// A site on a moving platform: its path in the site frame (drawn as a dark
+  /// line, the platform at its end), and its sensors drawn at the last pose
+  /// times their mount instead of at their mount.
+  std::vector<Eigen::Vector2d> platform_path;
+  std::optional<geometry::Pose2> platform_last;
 };
 
 /// PNG of the track paths (one colour per id, start dot, end arrow) over

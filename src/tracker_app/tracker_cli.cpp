@@ -40,7 +40,7 @@ void addTrackerFlags(CLI::App& app, TrackerAppArgs& a) {
   app.add_option("--tracks-csv", o.tracks_csv, "output CSV t,track_id,x,y,vx,vy,...");
   app.add_option("--summary-json", o.summary_json, "output summary JSON");
   app.add_option("--tracks-lcmlog", o.tracks_lcmlog, "output LCM log of TRACKS (tracks_t)");
-  app.add_option("--tracks-png", o.tracks_png, "output PNG of the tracks over the learnt background");
+  app.add_option("--tracks-png", o.tracks_png, "output PNG of the tracks over the learnt background (a platform site: over its map, with the platform's path)");
   app.add_option("--platform-poses-csv", o.platform_poses_csv,
                  "output CSV t,x,y,yaw_rad: the platform's site pose at every scan used (site with platform:)");
   app.add_option("--options", o.options_path, "tracker options YAML (e.g. maps/tracker_default.yaml)");

@@ -165,6 +165,8 @@ class TrackerPipeline {
   /// The site's evidence grid (every sensor's scans, site frame), nullptr
   /// when detector.evidence.enabled is false.
   const mapping::EvidenceGrid* evidence() const { return evidence_.get(); }
+  /// The site's map as the moving-platform detection reads it (null: none or a static site).
+  const mapping::StaticMap* staticMap() const { return map_.get(); }
   std::size_t pending() const;
   /// The empty-site reference file of a sensor ("" without one).
   const std::string& referencePath(int sensor) const { return reference_paths_[static_cast<std::size_t>(sensor)]; }

@@ -11,11 +11,13 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "common/csv.h"
 #include "common/error.h"
 #include "common/time.h"
 #include "detection/synthetic_scene.h"
+#include "mrpt_module/client.h"
 #include "sensors/ros1_bag_writer.h"
 #include "testing/test_util.h"
 #include "tracker_app/offline.h"
@@ -163,6 +165,35 @@ TEST_F(MovingPlatform, PosesAtEveryScanAndTheTrackInTheSiteFrame) {
   // --platform-poses-csv needs a platform.
   o.platform_poses_csv = dir_ + "/nope.csv";
   EXPECT_THROW(tracker_app::runOfflineFile(o), ConfigError);
+}
+
+/// Pixels of the tracks PNG's platform path colour (BGR 40, 40, 40, +-5).
+int platformPathPixels(const std::string& png) {
+  const cv::Mat img = mrpt_module::readImage(png, 1);
+  EXPECT_FALSE(img.empty()) << png;
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b c = img.at<cv::Vec3b>(y, x);
+      if (std::abs(c[0] - 40) <= 5 && std::abs(c[1] - 40) <= 5 && std::abs(c[2] - 40) <= 5) ++n;
+    }
+  return n;
+}
+
+TEST_F(MovingPlatform, TheTracksPngDrawsThePlatformsPath) {
+  const std::string site = write("robot.yaml", "platform: {odometry: /odom}\nsensors:\n  - name: front\n    topic: /front/scan\n");
+  const auto run = testing::runCommand(testing::binDir() + "/laflector-tracker --site " + site + " --input " + bag_ +
+                                       " --tracks-csv " + dir_ + "/tracks.csv --tracks-png " + dir_ + "/tracks.png --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string still = write("still.yaml",
+                                  "sensors:\n  - name: front\n    topic: /front/scan\n    pose: {x: 0.25, y: 0.05, yaw_deg: 0}\n");
+  const auto run_still = testing::runCommand(testing::binDir() + "/laflector-tracker --site " + still + " --input " + bag_ +
+                                             " --tracks-csv " + dir_ + "/still.csv --tracks-png " + dir_ + "/still.png --quiet");
+  ASSERT_EQ(run_still.exit_code, 0) << run_still.output;
+  const int on_platform = platformPathPixels(dir_ + "/tracks.png"), static_site = platformPathPixels(dir_ + "/still.png");
+  std::printf("platform path pixels: %d (platform site), %d (static site)\n", on_platform, static_site);
+  EXPECT_GT(on_platform, 300);  // a 3 px line along the robot's drive
+  EXPECT_EQ(static_site, 0);
 }
 
 TEST_F(MovingPlatform, InitialPosePlacesTheOdometryInTheSite) {
