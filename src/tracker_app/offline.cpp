@@ -635,10 +635,13 @@ OfflineResult runOffline(const site::Site& site, const SourceFactory& open, cons
       const std::string say = ego.add(pp);
       if (!say.empty() && !o.quiet && ego.poorSpells() <= 3) std::cerr << "laflector-tracker: " << say << "\n";
       if (poses_csv) poses_csv->write(scan.stamp_ns, pp.T_site_platform);
-      // The platform's path for the tracks PNG, a point per 5 cm travelled.
-      const Eigen::Vector2d at = pp.T_site_platform.translation();
-      if (platform_path.empty() || (at - platform_path.back()).squaredNorm() > 0.05 * 0.05) platform_path.push_back(at);
-      platform_last = pp.T_site_platform;
+      // The platform's path for the tracks PNG, a point per 5 cm travelled
+      // (kept only when a PNG is asked for: it grows with the distance driven).
+      if (!o.tracks_png.empty()) {
+        const Eigen::Vector2d at = pp.T_site_platform.translation();
+        if (platform_path.empty() || (at - platform_path.back()).squaredNorm() > 0.05 * 0.05) platform_path.push_back(at);
+        platform_last = pp.T_site_platform;
+      }
     }
     if (fed_topic[s].empty()) fed_topic[s] = scan.topic;
     if (!any) first_ns = scan.stamp_ns;
