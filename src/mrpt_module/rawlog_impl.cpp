@@ -14,11 +14,9 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
-#include <set>
-
-#include <cmath>
 #include <set>
 
 #include "common/error.h"
@@ -78,6 +76,42 @@ void fromMrpt(const mrpt::obs::CObservation2DRangeScan& o, Scan& s) {
   s.record_stamp_ns = 0;  // a rawlog has one stamp per observation
 }
 
+/// Reads a rawlog's objects one by one (not with CRawlog's helper, which
+/// hides errors as end of file), so damage is a counted skip and what came
+/// before it is kept; calls `take` with the entry's number for every
+/// observation, those inside sensory frames included.
+void forEachObservation(const std::string& path, SkipCounter& skips,
+                        const std::function<void(std::size_t, const mrpt::obs::CObservation::Ptr&)>& take) {
+  mrpt::io::CFileGZInputStream f;
+  if (!f.open(path)) throw InputError(path + ": cannot open the rawlog");
+  auto arch = mrpt::serialization::archiveFrom(f);
+  std::size_t entry = 0;
+  while (!f.checkEOF()) {
+    mrpt::serialization::CSerializable::Ptr object;
+    const uint64_t before = f.getPosition();
+    try {
+      object = arch.ReadObject();
+    } catch (const std::exception& e) {
+      std::string what = e.what();
+      const auto nl = what.find('\n');
+      if (nl != std::string::npos) what = what.substr(0, nl);
+      if (what.size() > 160) what = what.substr(0, 160) + "...";
+      // gzip streams only know they are at the end after a read fails.
+      if (f.getPosition() == before && f.checkEOF()) break;
+      const bool at_end = f.checkEOF();
+      skips.skip(at_end ? skip_reason::kTruncated : skip_reason::kCorruptFile,
+                  path + ": rawlog entry " + std::to_string(entry) +
+                      (at_end ? " is cut off by the end of the file" : " cannot be read (" + what + ")") +
+                      "; the rest is lost");
+      break;
+    }
+    ++entry;
+    if (auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation>(object)) take(entry, obs);
+    if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
+      for (const auto& o : *sf) take(entry, o);
+  }
+}
+
 class RawlogSource : public ScanSource {
  public:
   RawlogSource(const std::string& path, const SourceOptions& options) : path_(path) {
@@ -89,52 +123,17 @@ class RawlogSource : public ScanSource {
     std::vector<Scan> all;
     std::map<std::string, int64_t> counts;
     std::vector<std::string> labels;
-    {
-      mrpt::io::CFileGZInputStream f;
-      if (!f.open(path)) throw InputError(path + ": cannot open the rawlog");
-      auto arch = mrpt::serialization::archiveFrom(f);
-      std::size_t entry = 0;
-      // Objects are read one by one (not with CRawlog's helper, which hides
-      // errors as end of file) so damage is reported and what came before kept.
-      while (!f.checkEOF()) {
-        mrpt::serialization::CSerializable::Ptr object;
-        const uint64_t before = f.getPosition();
-        try {
-          object = arch.ReadObject();
-        } catch (const std::exception& e) {
-          std::string what = e.what();
-          const auto nl = what.find('\n');
-          if (nl != std::string::npos) what = what.substr(0, nl);
-          if (what.size() > 160) what = what.substr(0, 160) + "...";
-          // gzip streams only know they are at the end after a read fails.
-          if (f.getPosition() == before && f.checkEOF()) break;
-          const bool at_end = f.checkEOF();
-          skips_.skip(at_end ? skip_reason::kTruncated : skip_reason::kCorruptFile,
-                      path + ": rawlog entry " + std::to_string(entry) +
-                          (at_end ? " is cut off by the end of the file" : " cannot be read (" + what + ")") +
-                          "; the rest is lost");
-          break;
-        }
-        ++entry;
-        mrpt::obs::CObservation::Ptr obs = std::dynamic_pointer_cast<mrpt::obs::CObservation>(object);
-        mrpt::obs::CSensoryFrame::Ptr sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object);
-        auto take = [&](const mrpt::obs::CObservation::Ptr& o) {
-          if (!o || !IS_CLASS(*o, mrpt::obs::CObservation2DRangeScan)) return;
-          const auto& scan = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*o);
-          Scan s;
-          fromMrpt(scan, s);
-          s.topic = scan.sensorLabel.empty() ? std::string("rawlog") : scan.sensorLabel;
-          s.sensor = site::sensorNameFromTopic(s.topic);
-          if (!counts.count(s.topic)) labels.push_back(s.topic);
-          ++counts[s.topic];
-          all.push_back(std::move(s));
-        };
-        if (obs) take(obs);
-        if (sf) {
-          for (const auto& o : *sf) take(o);
-        }
-      }
-    }
+    forEachObservation(path, skips_, [&](std::size_t, const mrpt::obs::CObservation::Ptr& o) {
+      if (!o || !IS_CLASS(*o, mrpt::obs::CObservation2DRangeScan)) return;
+      const auto& scan = dynamic_cast<const mrpt::obs::CObservation2DRangeScan&>(*o);
+      Scan s;
+      fromMrpt(scan, s);
+      s.topic = scan.sensorLabel.empty() ? std::string("rawlog") : scan.sensorLabel;
+      s.sensor = site::sensorNameFromTopic(s.topic);
+      if (!counts.count(s.topic)) labels.push_back(s.topic);
+      ++counts[s.topic];
+      all.push_back(std::move(s));
+    });
     const std::set<std::string> selected = selectTopics(labels, options.topics, "rawlog " + path);
     for (const auto& l : labels) topics_.push_back({l, "CObservation2DRangeScan", counts[l]});
     ScanHygiene hygiene(options.clock);
@@ -232,49 +231,29 @@ std::unique_ptr<ScanSource> openRawlogImpl(const std::string& path, const Source
 
 void readRawlogOdometryImpl(const std::string& path, const OdometryReadOptions& o, OdometryLog& log) {
   registerMrptClasses();
-  mrpt::io::CFileGZInputStream f;
-  if (!f.open(path)) throw InputError(path + ": cannot open the rawlog");
-  auto arch = mrpt::serialization::archiveFrom(f);
   const bool any = o.topic.empty() || o.topic == "odometry";
   std::set<std::string> labels;
-  std::size_t entry = 0;
-  while (!f.checkEOF()) {
-    mrpt::serialization::CSerializable::Ptr object;
-    const uint64_t before = f.getPosition();
-    try {
-      object = arch.ReadObject();
-    } catch (const std::exception&) {
-      if (f.getPosition() == before && f.checkEOF()) break;
-      log.skips.skip(f.checkEOF() ? skip_reason::kTruncated : skip_reason::kCorruptFile,
-                     path + ": rawlog entry " + std::to_string(entry) + " cannot be read; the rest is lost");
-      break;
+  forEachObservation(path, log.skips, [&](std::size_t entry, const mrpt::obs::CObservation::Ptr& ob) {
+    if (!ob || !IS_CLASS(*ob, mrpt::obs::CObservationOdometry)) return;
+    const auto& od = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*ob);
+    labels.insert(od.sensorLabel);
+    if (!any && od.sensorLabel != o.topic) return;
+    OdometrySample s;
+    s.header_stamp_ns = s.record_stamp_ns = mrptToNs(od.timestamp);
+    s.frame_id = "odom";
+    s.child_frame_id = o.base_frame.empty() ? "base_link" : o.base_frame;
+    if (!std::isfinite(od.odometry.x()) || !std::isfinite(od.odometry.y()) || !std::isfinite(od.odometry.phi())) {
+      log.skips.skip(skip_reason::kMalformed, path + ": CObservationOdometry " + std::to_string(entry) + " is not finite");
+      return;
     }
-    ++entry;
-    auto take = [&](const mrpt::obs::CObservation::Ptr& ob) {
-      if (!ob || !IS_CLASS(*ob, mrpt::obs::CObservationOdometry)) return;
-      const auto& od = dynamic_cast<const mrpt::obs::CObservationOdometry&>(*ob);
-      labels.insert(od.sensorLabel);
-      if (!any && od.sensorLabel != o.topic) return;
-      OdometrySample s;
-      s.header_stamp_ns = s.record_stamp_ns = mrptToNs(od.timestamp);
-      s.frame_id = "odom";
-      s.child_frame_id = o.base_frame.empty() ? "base_link" : o.base_frame;
-      if (!std::isfinite(od.odometry.x()) || !std::isfinite(od.odometry.y()) || !std::isfinite(od.odometry.phi())) {
-        log.skips.skip(skip_reason::kMalformed, path + ": CObservationOdometry " + std::to_string(entry) + " is not finite");
-        return;
-      }
-      s.T_odom_base = geometry::Pose2(od.odometry.x(), od.odometry.y(), od.odometry.phi());
-      if (od.hasVelocities) {
-        s.vx_mps = od.velocityLocal.vx;
-        s.vy_mps = od.velocityLocal.vy;
-        s.wz_radps = od.velocityLocal.omega;
-      }
-      log.samples.push_back(std::move(s));
-    };
-    if (auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation>(object)) take(obs);
-    if (auto sf = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
-      for (const auto& x : *sf) take(x);
-  }
+    s.T_odom_base = geometry::Pose2(od.odometry.x(), od.odometry.y(), od.odometry.phi());
+    if (od.hasVelocities) {
+      s.vx_mps = od.velocityLocal.vx;
+      s.vy_mps = od.velocityLocal.vy;
+      s.wz_radps = od.velocityLocal.omega;
+    }
+    log.samples.push_back(std::move(s));
+  });
   if (log.samples.empty() && !any) {
     std::string have;
     for (const auto& l : labels) have += (have.empty() ? "" : ", ") + l;
